@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 
 from .scenes import Problem, SceneError, load_scene, select_models, shipped_scenes
@@ -85,6 +86,18 @@ def _parse_value(text: str):
         return text
 
 
+def _variant_part(key: str, value) -> str:
+    """'frequency_Hz_30', 'models_wall_heat_flux': a directory name OpenFOAM accepts
+    (its fileName refuses quotes, brackets and spaces)."""
+    if isinstance(value, (list, tuple)):
+        text = "-".join(str(v) for v in value)
+    elif isinstance(value, (int, float)) and not isinstance(value, bool):
+        text = f"{value:g}"
+    else:
+        text = str(value)
+    return f"{key}_" + re.sub(r"[^A-Za-z0-9._-]+", "-", text).strip("-")
+
+
 def apply_overrides(scene, assignments: list[str]):
     """The scene with dotted FIELD=VALUE overrides applied and validated again (so a bad
     value is refused naming field, value, allowed range and unit), without its sweep,
@@ -107,8 +120,7 @@ def apply_overrides(scene, assignments: list[str]):
             raise SceneError(scene.name, [Problem(field, text, "no such scene field")]) from None
         node[keys[-1]] = _parse_value(text)
         value = node[keys[-1]]
-        names.append(f"{keys[-1]}_{value:g}" if isinstance(value, (int, float)) else
-                      f"{keys[-1]}_{value}")
+        names.append(_variant_part(keys[-1], value))
     data["sweep"] = None
     return parse_scene(data, f"{scene.name} with --set {' '.join(assignments)}"), "+".join(names)
 

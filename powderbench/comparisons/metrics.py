@@ -126,8 +126,9 @@ SKIP_CYCLES = 1   # the first cycle is start-up (the bed lifts off) when two or 
 def bed_height_over_cycles(ts: pd.DataFrame, frequency_Hz: float | None) -> BedHeight | None:
     """The bed height averaged over the last whole vibration cycles of the run.
 
-    Window: the largest whole number of periods T = 1/f that ends at the last bed-height
-    sample, less the first cycle (start-up) when at least two fit; shorter than one period:
+    Window: the largest whole number of periods T = 1/f that fits in the second half of
+    the run and ends at the last bed-height sample (the whole run when not one fits there),
+    less its first cycle when at least two fit; shorter than one period:
     all samples (cycles = 0, said in `rule`). Without vibration (f = 0 or None): the second
     half of the run. The mean and spread are time-weighted: the piecewise-linear series is
     integrated, so uneven output times do not bias them. None without bed-height data."""
@@ -138,7 +139,12 @@ def bed_height_over_cycles(ts: pd.DataFrame, frequency_Hz: float | None) -> BedH
     t_first, t_last = float(t[0]), float(t[-1])
     if frequency_Hz and frequency_Hz > 0:
         period = 1.0 / frequency_Hz
-        fit = int(math.floor((t_last - t_first) / period + 1e-9))
+        # whole cycles of the second half of the run: a vibrated bed takes ~0.1 s to
+        # expand to its steady height (measured at 37.1 Hz), which the average must not mix in
+        t_mid = t_first + 0.5 * (t_last - t_first)
+        fit = int(math.floor((t_last - t_mid) / period + 1e-9))
+        if fit < 1:
+            fit = int(math.floor((t_last - t_first) / period + 1e-9))
         cycles = fit - SKIP_CYCLES if fit >= SKIP_CYCLES + 1 else fit
         if cycles >= 1:
             t0 = t_last - cycles * period

@@ -168,8 +168,12 @@ def write_fields(case: Path, spec: CaseSpec) -> None:
               "specularityCoefficient": _specularity(spec, w), "value": THETA_FLOOR_M2_S2}
         v = spec.vibration_on(w)
         if v is not None and spec.vibration_model == "wall_heat_flux":
+            # dissipation consistent: rho_p in the Johnson-Jackson wall sink, so that
+            # it balances Eq 29's Q0 (which has rho); stock's form lets the wall Theta
+            # run to the kinetic-theory cap (the condition's header has the numbers)
             return {"type": "pbVibratingWallParticleTheta", **bc,
-                    "frequency": v.frequency_Hz, "amplitude": v.amplitude_m}
+                    "frequency": v.frequency_Hz, "amplitude": v.amplitude_m,
+                    "dissipation": "consistent"}
         return {"type": "JohnsonJacksonParticleTheta", **bc}
     _field(case / "0/Theta.particles", [0, 2, -2, 0, 0, 0, 0], THETA_FLOOR_M2_S2, _boundaries(
         spec, theta_wall,
@@ -228,6 +232,11 @@ def write_constant(case: Path, spec: CaseSpec) -> None:
     motion = gravity_motion(spec)
     if motion is not None:
         _write(case / "constant/gravityMotion", motion)
+    # The Theta part of the particle-pressure gradient, P grad(Theta), which v1912 leaves
+    # out (openfoam/solver/twoPhaseEulerFoam/granularTemperaturePressure.H): without it a
+    # heated wall cannot push a packed bed, so the vibrating-wall model could not work.
+    _write(case / "constant/granularPressureGradient",
+           {"thetaGradient": True, "particlePhase": "particles"})
     _write(case / "constant/turbulenceProperties.air", {"simulationType": "laminar"})
     _write(case / "constant/turbulenceProperties.particles", {
         "simulationType": "RAS",

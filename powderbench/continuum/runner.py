@@ -70,13 +70,24 @@ def variants(scene: Scene) -> list[Variant]:
     for value in values:
         swept = scene if value is None else _with_value(scene, sweep.field, value)
         for model in models:
+            # the variant's scene asks for its one representation only, so that run.json's
+            # model list says what this case ran
+            one = swept if model is None else _with_models(swept, model)
             parts = []
             if value is not None:
                 parts.append(f"{sweep.field.rsplit('.', 1)[-1]}_{value:g}")
             if model is not None and len(models) > 1:
                 parts.append(model)
-            out.append(Variant("_".join(parts) or None, swept, model))
+            out.append(Variant("_".join(parts) or None, one, model))
     return out
+
+
+def _with_models(scene: Scene, model: str) -> Scene:
+    data = scene.model_dump()
+    for v in data["operations"]["vibration"]:
+        if model in v["models"]:
+            v["models"] = [model]
+    return Scene.model_validate(data)
 
 
 def _with_value(scene: Scene, dotted: str, value: float) -> Scene:

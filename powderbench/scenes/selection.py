@@ -86,6 +86,11 @@ def select_models(scene: Scene) -> ModelSelection:
                "twoPhaseEulerFoam (project build), kineticTheory: Gidaspow viscosity and "
                "conductivity, Lun pressure, Sinclair-Jackson g0, GidaspowErgunWenYu drag",
                "the paper's base model (section 2, Eq 2-23) for every scene"))
+    add(Choice("theta_pressure_gradient", "continuum", True,
+               "particle momentum gets -P grad(Theta) (Lun P), the part of grad p_s that "
+               "v1912 twoPhaseEulerFoam leaves out (project solver, granularPressureGradient)",
+               "kinetic theory's particle pressure depends on Theta; without this term a "
+               "vibrating (heated) wall cannot push a packed bed"))
     add(Choice("dem_contact", "dem", True,
                "Hertz with tangential history and rolling friction (epsd2)",
                "dense granular contacts of spheres; dry DEM, the gas is not modelled"))
@@ -128,7 +133,8 @@ def select_models(scene: Scene) -> ModelSelection:
         shaking = (f"wall '{wall}' vibrates at {v.frequency_Hz:g} Hz, amplitude "
                    f"{v.amplitude_m:g} m (V_rms = {vrms:.4g} m/s, Gamma = {gamma:.3g})")
         add(Choice(f"vibrating_wall:{wall}", "continuum", "wall_heat_flux" in v.models,
-                   f"pseudo-heat-flux Theta wall, Eq 28-30, on '{wall}' only, {spec_text}",
+                   f"pseudo-heat-flux Theta wall, Eq 28-30, on '{wall}' only, {spec_text}, "
+                   "Johnson-Jackson dissipation with rho_p (dissipation consistent)",
                    shaking if "wall_heat_flux" in v.models else
                    "scene asks only for the sinusoidal-gravity representation"))
         add(Choice(f"sinusoidal_gravity:{wall}", "continuum", "sinusoidal_gravity" in v.models,

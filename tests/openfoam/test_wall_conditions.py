@@ -39,7 +39,7 @@ SOLVER_TIMEOUT = 120
 
 
 # --------------------------------------------------------------------- helpers
-def theta_bc(kind, e_w, frequency=None, amplitude=None):
+def theta_bc(kind, e_w, frequency=None, amplitude=None, dissipation=None):
     if kind == "stock":
         return {"type": "JohnsonJacksonParticleTheta",
                 "restitutionCoefficient": e_w, "specularityCoefficient": PHI}
@@ -49,6 +49,8 @@ def theta_bc(kind, e_w, frequency=None, amplitude=None):
         entries["frequency"] = frequency
     if amplitude is not None:
         entries["amplitude"] = amplitude
+    if dissipation is not None:
+        entries["dissipation"] = dissipation
     return entries
 
 
@@ -190,7 +192,8 @@ def test_stock_slip_misbehaves(slip_runs):
 
 
 # --------------------------------------------------- vibrating-wall condition
-def test_vibrating_wall_matches_python_reference(tmp_path):
+@pytest.mark.parametrize("dissipation", ["consistent", "stock"])
+def test_vibrating_wall_matches_python_reference(tmp_path, dissipation):
     """Five steps, every step written at full precision with gs0 and kappa. For
     step n the condition was evaluated (kineticTheoryModel::correct, once per step,
     final outer iteration) with the near-wall Theta of step n-1, the alpha, U,
@@ -199,8 +202,8 @@ def test_vibrating_wall_matches_python_reference(tmp_path):
     case, p, run = run_case(
         tmp_path, "ref", n_steps=n_steps, write_interval=1, write_precision=17,
         write_kinetic_fields=True,
-        theta_floor=theta_bc("pb", E_FLOOR, FREQ, 1.25e-3),
-        theta_walls=theta_bc("pb", E_WALLS, FREQ, 1.25e-3))
+        theta_floor=theta_bc("pb", E_FLOOR, FREQ, 1.25e-3, dissipation),
+        theta_walls=theta_bc("pb", E_WALLS, FREQ, 1.25e-3, dissipation))
     assert run.returncode == 0, fu.tail(run.log)
     ncell = p.nx * p.ny
     times = fu.time_dirs(case)
@@ -240,7 +243,8 @@ def test_vibrating_wall_matches_python_reference(tmp_path):
                 rv, rg, f = wc.vibrating_wall_coefficients(
                     alpha=a, g0=wc.g0_sinclair_jackson(a), kappa=kappa_ref,
                     u_wall=u_w[k], theta_p=theta_old[cell], rho=wc.RHO_P, e_w=e_w,
-                    phi=PHI, frequency=FREQ, amplitude=1.25e-3, delta=d)
+                    phi=PHI, frequency=FREQ, amplitude=1.25e-3, delta=d,
+                    dissipation=dissipation)
                 tw = wc.mixed_wall_value(rv, rg, f, theta_new[cell], d)
                 where = (new.name, patch, k)
                 # coefficients and wall value (1e-6 relative, brief)
@@ -280,8 +284,12 @@ def vibration_runs(tmp_path_factory):
     for a in AMPLITUDES:
         runs[a] = run_case(root, f"a{a:g}", theta_floor=theta_bc("pb", E_FLOOR, FREQ, a),
                            theta_walls=walls_pb, **common)
-    runs["f0"] = run_case(root, "f0", theta_floor=theta_bc("pb", E_FLOOR, 0.0, 1.25e-3),
-                          theta_walls=theta_bc("pb", E_WALLS, 0.0, 1.25e-3), **common)
+    # zero vibration against stock: with v1912's form of the Johnson-Jackson terms
+    stock_form = lambda e_w, f, a: theta_bc("pb", e_w, f, a, "stock")  # noqa: E731
+    runs["a0_stock"] = run_case(root, "a0_stock", theta_floor=stock_form(E_FLOOR, FREQ, 0.0),
+                                theta_walls=stock_form(E_WALLS, FREQ, 0.0), **common)
+    runs["f0"] = run_case(root, "f0", theta_floor=stock_form(E_FLOOR, 0.0, 1.25e-3),
+                          theta_walls=stock_form(E_WALLS, 0.0, 1.25e-3), **common)
     runs["stock"] = run_case(root, "stock", theta_floor=theta_bc("stock", E_FLOOR),
                              theta_walls=theta_bc("stock", E_WALLS), **common)
     return runs
@@ -301,12 +309,12 @@ def test_theta_near_vibrating_wall_rises_with_vrms(vibration_runs):
         print(f"a = {a * 1e3:g} mm, V_rms = {wc.v_rms(FREQ, a):.4f} m/s: "
               f"mean Theta of the bottom row {values[-1]:.4g} m2/s2")
     # strictly increasing with V_rms (brief); 2x margin per step so that noise could
-    # not pass it (measured: 3.6e-6, 1.8e-3, 1.1e-2)
+    # not pass it (measured with dissipation consistent: 3.4e-6, 1.27e-3, 7.9e-3)
     for lo, hi in zip(values[:-1], values[1:]):
         assert hi > 2.0 * lo, values
 
 
-@pytest.mark.parametrize("variant", [0.0, "f0"], ids=["amplitude0", "frequency0"])
+@pytest.mark.parametrize("variant", ["a0_stock", "f0"], ids=["amplitude0", "frequency0"])
 def test_no_vibration_reproduces_stock_exactly(vibration_runs, variant):
     case, p, run = vibration_runs[variant]
     case_s, _, run_s = vibration_runs["stock"]
@@ -352,6 +360,8 @@ BAD_INPUT = {
                            "amplitude", "Theta.particles", "-0.001"),
     "restitution_above_1": (dict(theta_floor=vib_without("", restitutionCoefficient=1.5)),
                             "restitutionCoefficient", "Theta.particles", "1.5"),
+    "dissipation_unknown": (dict(theta_floor=vib_without("", dissipation="rhoFree")),
+                            "dissipation", "Theta.particles", "rhoFree"),
     "slip_specularity_zero": (dict(specularity=0.0), "specularityCoefficient",
                               "U.particles", "0"),
     "slip_specularity_above_1": (dict(specularity=1.2), "specularityCoefficient",

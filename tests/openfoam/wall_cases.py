@@ -331,21 +331,24 @@ def q0_vibration(rho, alpha, g0, theta, vrms):
 
 
 def vibrating_wall_coefficients(*, alpha, g0, kappa, u_wall, theta_p, rho,
-                                e_w, phi, frequency, amplitude, delta):
+                                e_w, phi, frequency, amplitude, delta,
+                                dissipation="consistent"):
     """(refValue, refGrad, valueFraction) of pbVibratingWallParticleTheta for one
-    face: Johnson-Jackson as stock JohnsonJacksonParticleTheta (c without rho, as
-    stock) plus refGrad = Q0/kappa (flux balance kappa dTheta/dn = K (Tref - Tw) + Q0,
-    derivation in the condition's header)."""
+    face: Johnson-Jackson as stock JohnsonJacksonParticleTheta (c without rho) with
+    dissipation "stock", times rho_p with "consistent" (the default: c in 1/m), plus
+    refGrad = Q0/kappa (flux balance kappa dTheta/dn = K (Tref - Tw) + Q0, derivation
+    in the condition's header)."""
+    rho_jj = rho if dissipation == "consistent" else 1.0
     q0 = q0_vibration(rho, alpha, g0, theta_p, v_rms(frequency, amplitude))
     grad_vib = q0 / max(kappa, KAPPA_SMALL)
     u2 = sum(c * c for c in u_wall)
     if e_w != 1.0:
         ref_value = (2.0 / 3.0) * phi * u2 / (1.0 - e_w ** 2)
         c = (math.pi * alpha * g0 * (1.0 - e_w ** 2) * math.sqrt(3.0 * theta_p)
-             / max(4.0 * kappa * ALPHA_MAX, SMALL))
+             / max(4.0 * kappa * ALPHA_MAX, SMALL)) * rho_jj
         return ref_value, grad_vib, c / (c + delta)
     prod = ((1.0 if alpha - SMALL >= 0 else 0.0) * math.pi * phi * alpha * g0
-            * math.sqrt(3.0 * theta_p) * u2 / max(6.0 * kappa * ALPHA_MAX, SMALL))
+            * math.sqrt(3.0 * theta_p) * u2 / max(6.0 * kappa * ALPHA_MAX, SMALL)) * rho_jj
     return 0.0, prod + grad_vib, 0.0
 
 

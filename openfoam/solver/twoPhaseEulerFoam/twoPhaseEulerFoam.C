@@ -1,4 +1,6 @@
-/*  powderbench overlay: copy of the stock v1912 file with ONE difference:
+/*  powderbench overlay: copy of the stock v1912 file with TWO differences:
+    constructs granularTemperaturePressure (optional
+    constant/granularPressureGradient, granularTemperaturePressure.H), and
     constructs gravityMotion (optional constant/gravityMotion: time-varying g,
     paper Eq 31/34-37) after createFields.H and calls gMotion.update() after
     each ++runTime to set g(t), gh, ghf, p_rgh
@@ -47,6 +49,7 @@ Description
 #include "fvOptions.H"
 #include "fixedValueFvsPatchFields.H"
 #include "gravityMotion.H"  // powderbench
+#include "granularTemperaturePressure.H"  // powderbench
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -71,6 +74,9 @@ int main(int argc, char *argv[])
 
     // powderbench: optional time-varying gravity; inactive without the dict
     gravityMotion gMotion(mesh, fluid, hRef, gh, ghf, p, p_rgh);
+
+    // powderbench: optional P grad(Theta) force; inactive without the dict
+    granularTemperaturePressure thetaPressure(mesh, fluid);
 
     #include "createTimeControls.H"
     #include "CourantNos.H"

@@ -1,4 +1,6 @@
-/*  powderbench overlay: copy of the stock v1912 file with ONE difference:
+/*  powderbench overlay: copy of the stock v1912 file with TWO differences:
+    -P grad(Theta) on the particle phase (thetaPressure.addSource, a no-op
+    unless constant/granularPressureGradient turns it on), and
     the centrifugal source of paper Eq 38 on the particle phase
     (gMotion.addCentrifugalSource, a no-op unless constant/gravityMotion
     selects it) after each phase's momentum equation is assembled
@@ -35,6 +37,7 @@ volScalarField Kd(fluid.Kd());
           + fvOptions(alpha1, rho1, U1)
         );
         gMotion.addCentrifugalSource(phase1, U1Eqn);  // powderbench Eq 38
+        thetaPressure.addSource(phase1, U1Eqn);  // powderbench
         U1Eqn.relax();
         U1Eqn += fvm::Sp(Kd, U1);
         fvOptions.constrain(U1Eqn);
@@ -60,6 +63,7 @@ volScalarField Kd(fluid.Kd());
           + fvOptions(alpha2, rho2, U2)
         );
         gMotion.addCentrifugalSource(phase2, U2Eqn);  // powderbench Eq 38
+        thetaPressure.addSource(phase2, U2Eqn);  // powderbench
         U2Eqn.relax();
         U2Eqn += fvm::Sp(Kd, U2);
         fvOptions.constrain(U2Eqn);

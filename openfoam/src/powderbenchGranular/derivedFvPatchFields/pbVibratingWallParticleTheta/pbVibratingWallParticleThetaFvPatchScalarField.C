@@ -75,6 +75,27 @@ Foam::pbVibratingWallParticleThetaFvPatchScalarField::vibrationEnergyFlux
 }
 
 
+bool Foam::pbVibratingWallParticleThetaFvPatchScalarField::readDissipation
+(
+    const dictionary& dict,
+    const fvPatch& p,
+    const word& fieldName
+)
+{
+    const word mode(dict.getOrDefault<word>("dissipation", "consistent"));
+    if (mode != "consistent" && mode != "stock")
+    {
+        FatalIOErrorInFunction(dict)
+            << "Keyword 'dissipation' on patch " << p.name() << " of field "
+            << fieldName << " has value " << mode
+            << ", allowed: consistent (rho_p in the Johnson-Jackson"
+            << " coefficients, default) or stock (v1912's form)"
+            << exit(FatalIOError);
+    }
+    return mode == "consistent";
+}
+
+
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
 Foam::pbVibratingWallParticleThetaFvPatchScalarField::
@@ -88,7 +109,8 @@ pbVibratingWallParticleThetaFvPatchScalarField
     restitutionCoefficient_(0),
     specularityCoefficient_(0),
     frequency_(0),
-    amplitude_(0)
+    amplitude_(0),
+    consistentDissipation_(true)
 {
     // mixed(p, iF) leaves the coefficients uninitialised (the same defect as
     // the stock slip condition); updateCoeffs overwrites all three before
@@ -112,7 +134,8 @@ pbVibratingWallParticleThetaFvPatchScalarField
     restitutionCoefficient_(ptf.restitutionCoefficient_),
     specularityCoefficient_(ptf.specularityCoefficient_),
     frequency_(ptf.frequency_),
-    amplitude_(ptf.amplitude_)
+    amplitude_(ptf.amplitude_),
+    consistentDissipation_(ptf.consistentDissipation_)
 {}
 
 
@@ -146,7 +169,8 @@ pbVibratingWallParticleThetaFvPatchScalarField
     amplitude_
     (
         readWallCoefficient(dict, "amplitude", p, iF.name(), 0, true, GREAT)
-    )
+    ),
+    consistentDissipation_(readDissipation(dict, p, iF.name()))
 {
     refValue() = 0;
     refGrad() = 0;
@@ -169,7 +193,8 @@ pbVibratingWallParticleThetaFvPatchScalarField
     restitutionCoefficient_(ptf.restitutionCoefficient_),
     specularityCoefficient_(ptf.specularityCoefficient_),
     frequency_(ptf.frequency_),
-    amplitude_(ptf.amplitude_)
+    amplitude_(ptf.amplitude_),
+    consistentDissipation_(ptf.consistentDissipation_)
 {}
 
 
@@ -184,7 +209,8 @@ pbVibratingWallParticleThetaFvPatchScalarField
     restitutionCoefficient_(ptf.restitutionCoefficient_),
     specularityCoefficient_(ptf.specularityCoefficient_),
     frequency_(ptf.frequency_),
-    amplitude_(ptf.amplitude_)
+    amplitude_(ptf.amplitude_),
+    consistentDissipation_(ptf.consistentDissipation_)
 {}
 
 
@@ -289,8 +315,13 @@ void Foam::pbVibratingWallParticleThetaFvPatchScalarField::updateCoeffs()
             *sqrt(3.0*Theta)
             /max(4.0*kappa*alphaMax.value(), SMALL)
         );
+        // consistent: c*rho_p, in 1/m (header); stock: c as v1912
+        const scalarField cw
+        (
+            consistentDissipation_ ? scalarField(c*rho) : c
+        );
 
-        this->valueFraction() = c/(c + patch().deltaCoeffs());
+        this->valueFraction() = cw/(cw + patch().deltaCoeffs());
     }
     else
     {
@@ -307,6 +338,7 @@ void Foam::pbVibratingWallParticleThetaFvPatchScalarField::updateCoeffs()
            *sqrt(3.0*Theta)
            *magSqr(U)
            /max(6.0*kappa*alphaMax.value(), SMALL)
+           *(consistentDissipation_ ? rho : scalarField(rho.size(), 1.0))
           + vibrationGrad;
 
         this->valueFraction() = 0.0;
@@ -328,6 +360,11 @@ void Foam::pbVibratingWallParticleThetaFvPatchScalarField::write
     os.writeEntry("specularityCoefficient", specularityCoefficient_);
     os.writeEntry("frequency", frequency_);
     os.writeEntry("amplitude", amplitude_);
+    os.writeEntry
+    (
+        "dissipation",
+        word(consistentDissipation_ ? "consistent" : "stock")
+    );
 }
 
 

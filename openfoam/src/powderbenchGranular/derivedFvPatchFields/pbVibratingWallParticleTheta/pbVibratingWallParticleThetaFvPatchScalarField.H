@@ -34,22 +34,37 @@ Description
     added to that gradient (refValue = 0, valueFraction = 0).
     The paper's Eq 28 has production + Q0 and no wall dissipation: that is
     restitutionCoefficient 1 here (up to the stock's missing rho_p, below).
-    With amplitude = 0 or frequency = 0, Q0 = 0 and refGrad is the stock one
-    (0, or the e_w = 1 gradient + 0): the condition IS stock
-    JohnsonJacksonParticleTheta, bit for bit.
+    With amplitude = 0 or frequency = 0 and dissipation stock, Q0 = 0 and
+    refGrad is the stock one (0, or the e_w = 1 gradient + 0): the condition
+    IS stock JohnsonJacksonParticleTheta, bit for bit.
 
     Dimensional check (see the .C file): Q0 [kg m^-3 m^2 s^-2 m s^-1] = W m^-2,
     the unit of kappa dTheta/dn since OpenFOAM's kappa includes rho
     [kg m^-1 s^-1]: refGrad = Q0/kappa is consistent. Stock c has no rho
     (units m^2/kg instead of 1/m): the stock Johnson-Jackson term is the
-    published one divided by rho_p. Kept unchanged on purpose (must reproduce
-    stock at zero amplitude; upstream OpenFOAM still has that form).
+    published one divided by rho_p. 'dissipation stock' keeps that form
+    (zero amplitude then reproduces stock); the default 'consistent' puts
+    rho_p back (see Optional below).
 
     Entries (all required; FatalIOError naming keyword, patch and value):
         restitutionCoefficient  e_w in [0, 1]
         specularityCoefficient  phi in [0, 1]
         frequency               Hz,  >= 0
         amplitude               m,   >= 0
+    Optional:
+        dissipation             consistent (default) | stock
+    dissipation consistent multiplies the Johnson-Jackson coefficients (c and,
+    for e_w = 1, the production gradient) by rho_p, which makes c a 1/m and
+    the wall term the published K = pi sqrt3 rho alpha g0 (1 - e_w^2)
+    sqrt(Theta)/(4 alphaMax) against the same dynamic kappa that Q0 is divided
+    by. Why it is the default: Q0 carries rho (Eq 29); without rho_p on the
+    dissipation, the wall sink is rho_p (~3000-8500) times too weak against
+    it and the wall Theta runs to the kinetic-theory cap (100 m2/s2), which
+    is what the stock form gave in the vibrated bed (bed height did not
+    depend on frequency). With it the wall balances at Theta_w ~ 8 V_rms^2
+    for e_w = 0.9 (about 0.1 m2/s2 at 20 Hz, 1.25 mm). dissipation stock
+    keeps v1912's expressions: with zero amplitude it reproduces
+    JohnsonJacksonParticleTheta bit for bit (tested).
 
 Usage
     vibratingFloor
@@ -93,6 +108,21 @@ class pbVibratingWallParticleThetaFvPatchScalarField
 
         //- Vibration amplitude [m]
         scalar amplitude_;
+
+        //- true: rho_p in the Johnson-Jackson coefficients (dimensionally
+        //  consistent with OpenFOAM's dynamic kappa); false: stock v1912
+        bool consistentDissipation_;
+
+
+    // Private Member Functions
+
+        //- The optional 'dissipation' entry: true for consistent
+        static bool readDissipation
+        (
+            const dictionary& dict,
+            const fvPatch& p,
+            const word& fieldName
+        );
 
 
 public:

@@ -1,0 +1,100 @@
+/*  powderbench: see granularTemperaturePressure.H  */
+#include "granularTemperaturePressure.H"
+
+Foam::granularTemperaturePressure::granularTemperaturePressure
+(
+    const fvMesh& mesh,
+    const twoPhaseSystem& fluid
+)
+:
+    mesh_(mesh),
+    active_(false),
+    particlePhase_(),
+    e_(0)
+{
+    IOobject io
+    (
+        "granularPressureGradient",
+        mesh.time().constant(),
+        mesh,
+        IOobject::MUST_READ,
+        IOobject::NO_WRITE,
+        false
+    );
+    if (!io.typeHeaderOk<IOdictionary>(true))
+    {
+        return;
+    }
+    const IOdictionary dict(io);
+    active_ = dict.get<bool>("thetaGradient");
+    if (!active_)
+    {
+        return;
+    }
+    particlePhase_ = dict.get<word>("particlePhase");
+    if
+    (
+        fluid.phase1().name() != particlePhase_
+     && fluid.phase2().name() != particlePhase_
+    )
+    {
+        FatalIOErrorInFunction(dict)
+            << "particlePhase " << particlePhase_ << " is not a phase of "
+            << "this case (" << fluid.phase1().name() << ", "
+            << fluid.phase2().name() << ")" << exit(FatalIOError);
+    }
+    const IOdictionary turb
+    (
+        IOobject
+        (
+            IOobject::groupName("turbulenceProperties", particlePhase_),
+            mesh.time().constant(),
+            mesh,
+            IOobject::MUST_READ,
+            IOobject::NO_WRITE,
+            false
+        )
+    );
+    const dictionary& ktc =
+        turb.subDict("RAS").subDict("kineticTheoryCoeffs");
+    const word pressureModel(ktc.get<word>("granularPressureModel"));
+    if (pressureModel != "Lun")
+    {
+        FatalIOErrorInFunction(dict)
+            << "thetaGradient on needs granularPressureModel Lun (its P is "
+            << "repeated here), the case has " << pressureModel
+            << exit(FatalIOError);
+    }
+    e_ = ktc.get<scalar>("e");
+    Info<< "powderbench granularPressureGradient: adding -P grad(Theta) to "
+        << particlePhase_ << " momentum (Lun P, e = " << e_ << ")" << endl;
+}
+
+
+void Foam::granularTemperaturePressure::addSource
+(
+    const phaseModel& phase,
+    fvVectorMatrix& eqn
+) const
+{
+    if (!active_ || phase.name() != particlePhase_)
+    {
+        return;
+    }
+    const volScalarField& Theta = mesh_.lookupObject<volScalarField>
+    (
+        IOobject::groupName("Theta", phase.name())
+    );
+    const volScalarField& gs0 = mesh_.lookupObject<volScalarField>
+    (
+        IOobject::groupName("gs0", phase.name())
+    );
+    // alpha >= 0 as in kineticTheoryModel::correct
+    const volScalarField alpha(max(phase, scalar(0)));
+    const volScalarField P
+    (
+        phase.rho()*alpha*(1.0 + 2.0*(1.0 + e_)*alpha*gs0)
+    );
+    // force -P grad Theta on the right-hand side: eqn -= force
+    eqn += P*fvc::grad(Theta);
+}

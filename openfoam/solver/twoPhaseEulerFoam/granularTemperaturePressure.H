@@ -1,0 +1,64 @@
+/*---------------------------------------------------------------------------*\
+    powderbench: the granular-temperature part of the particle-pressure
+    gradient, which v1912's twoPhaseEulerFoam leaves out.
+
+Description
+    Kinetic theory's particle pressure is p_s = P(alpha) Theta + p_f(alpha)
+    with, for the Lun model, P = rho alpha (1 + 2 (1 + e) alpha g0). Its
+    gradient is
+        grad p_s = (dp_s/dalpha) grad alpha + P grad Theta.
+    v1912 puts only the first part into the momentum balance (pEqn.H:
+    phiF1 = interpolate(rAU1 pPrime) snGrad(alpha1), pPrime = dp_s/dalpha);
+    P grad Theta is missing. In a uniformly packed bed grad alpha = 0, so a
+    wall that heats the granular temperature (the vibrating-wall flux, paper
+    Eq 28-30) exerts no force on it: with it alone the vibrated bed cannot
+    expand and its height does not depend on frequency (measured: 21.4 mm at
+    both 20.1 and 37.1 Hz, with wall Theta 0.08 m2/s2 and a near-floor
+    P Theta of ~3 kPa against a bed weight of 0.3 kPa).
+
+    With `thetaGradient on` in constant/granularPressureGradient this class
+    adds the missing force -P grad Theta to the particle momentum equation
+    as an explicit cell source (as the centrifugal source, gravityMotion.H),
+    P from the Lun expression with the model's own e and g0 (the registered
+    gs0.<phase> of the last kineticTheory correct()). Other granular
+    pressure models are refused (their P would have to be repeated here).
+    Without the dictionary, or with `thetaGradient off`, nothing is added:
+    the solver is the stock one bit for bit.
+
+    constant/granularPressureGradient:
+        thetaGradient   on;         // on | off
+        particlePhase   particles;  // phase with the kineticTheory RAS model
+\*---------------------------------------------------------------------------*/
+
+#ifndef granularTemperaturePressure_H
+#define granularTemperaturePressure_H
+
+#include "fvCFD.H"
+#include "twoPhaseSystem.H"
+
+namespace Foam
+{
+
+class granularTemperaturePressure
+{
+    const fvMesh& mesh_;
+    bool active_;
+    word particlePhase_;
+    scalar e_;
+
+public:
+
+    granularTemperaturePressure(const fvMesh& mesh, const twoPhaseSystem& fluid);
+
+    bool active() const
+    {
+        return active_;
+    }
+
+    //- Add -P grad Theta (as eqn -= force) to the particle phase's equation
+    void addSource(const phaseModel& phase, fvVectorMatrix& eqn) const;
+};
+
+} // End namespace Foam
+
+#endif
