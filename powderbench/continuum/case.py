@@ -56,6 +56,11 @@ class CaseSpec:
                 return v
         return None
 
+    def heated_wall(self) -> bool:
+        """A vibrating wall runs as the pseudo-heat-flux condition in this case."""
+        return self.vibration_model == "wall_heat_flux" and any(
+            self.vibration_on(w) is not None for w in self.scene.geometry.walls)
+
     def max_delta_t_s(self) -> float:
         dt = 2e-4  # fluidisedBed tutorial's step, also the funnel's mean step (notes)
         for v in self.scene.operations.vibration:
@@ -235,8 +240,11 @@ def write_constant(case: Path, spec: CaseSpec) -> None:
     # The Theta part of the particle-pressure gradient, P grad(Theta), which v1912 leaves
     # out (openfoam/solver/twoPhaseEulerFoam/granularTemperaturePressure.H): without it a
     # heated wall cannot push a packed bed, so the vibrating-wall model could not work.
+    # Only with a heat-flux wall: in the hoppers it drove the near-empty cells above the
+    # fill to the Theta cap (100 m2/s2) and the conical smoke rate from 0.37 to 2.8 kg/s
+    # (DEM 0.16); selection.py says the same in `explain`.
     _write(case / "constant/granularPressureGradient",
-           {"thetaGradient": True, "particlePhase": "particles"})
+           {"thetaGradient": spec.heated_wall(), "particlePhase": "particles"})
     _write(case / "constant/turbulenceProperties.air", {"simulationType": "laminar"})
     _write(case / "constant/turbulenceProperties.particles", {
         "simulationType": "RAS",
