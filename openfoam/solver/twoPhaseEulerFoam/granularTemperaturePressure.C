@@ -10,7 +10,8 @@ Foam::granularTemperaturePressure::granularTemperaturePressure
     mesh_(mesh),
     active_(false),
     particlePhase_(),
-    e_(0)
+    e_(0),
+    alphaDense_(0.1)
 {
     IOobject io
     (
@@ -66,8 +67,18 @@ Foam::granularTemperaturePressure::granularTemperaturePressure
             << exit(FatalIOError);
     }
     e_ = ktc.get<scalar>("e");
+    const scalar alphaMax = ktc.get<scalar>("alphaMax");
+    alphaDense_ = dict.getOrDefault<scalar>("alphaDense", 0.1);
+    if (alphaDense_ <= 0 || alphaDense_ >= alphaMax)
+    {
+        FatalIOErrorInFunction(dict)
+            << "alphaDense has value " << alphaDense_ << ", allowed (0, "
+            << alphaMax << ") (alphaMax of kineticTheoryCoeffs), solids "
+            << "volume fraction" << exit(FatalIOError);
+    }
     Info<< "powderbench granularPressureGradient: adding -P grad(Theta) to "
-        << particlePhase_ << " momentum (Lun P, e = " << e_ << ")" << endl;
+        << particlePhase_ << " momentum (Lun P, e = " << e_ << ", faded out below alpha = " << alphaDense_
+        << ")" << endl;
 }
 
 
@@ -95,6 +106,11 @@ void Foam::granularTemperaturePressure::addSource
     (
         phase.rho()*alpha*(1.0 + 2.0*(1.0 + e_)*alpha*gs0)
     );
+    // dilute guard (header): 0 below alphaDense/2, 1 above alphaDense
+    const volScalarField dense
+    (
+        min(max((alpha - 0.5*alphaDense_)/(0.5*alphaDense_), scalar(0)), scalar(1))
+    );
     // force -P grad Theta on the right-hand side: eqn -= force
-    eqn += P*fvc::grad(Theta);
+    eqn += (dense*P)*fvc::grad(Theta);
 }

@@ -25,9 +25,18 @@ Description
     Without the dictionary, or with `thetaGradient off`, nothing is added:
     the solver is the stock one bit for bit.
 
+    Dilute guard: the force is faded out linearly from alphaDense down to
+    alphaDense/2 (zero below). Why: per unit particle mass P grad(Theta)/(alpha
+    rho) tends to grad(Theta) as alpha -> 0, and v1912's Theta in near-empty
+    cells is not a collisional temperature (it sits at the kineticTheory cap
+    of 100 m2/s2 above the fill): unguarded, the term accelerated those cells
+    to the point that the wavy duct's time step fell 3-fold (smoke). The
+    packed and expanded beds the term is for have alpha > 0.3.
+
     constant/granularPressureGradient:
         thetaGradient   on;         // on | off
         particlePhase   particles;  // phase with the kineticTheory RAS model
+        alphaDense      0.1;        // optional, default 0.1, in (0, alphaMax)
 \*---------------------------------------------------------------------------*/
 
 #ifndef granularTemperaturePressure_H
@@ -45,6 +54,7 @@ class granularTemperaturePressure
     bool active_;
     word particlePhase_;
     scalar e_;
+    scalar alphaDense_;
 
 public:
 
