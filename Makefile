@@ -45,7 +45,7 @@ FIDELITY ?= standard
 JOBS ?= 2
 NP ?= 1
 FORCE_FLAG = $(if $(filter 1 yes true,$(FORCE)),--force)
-.PHONY: compare report rebaseline
+.PHONY: compare report rebaseline stress
 compare: venv
 	@$(PB) compare --level $(FIDELITY) --jobs $(JOBS) --np $(NP) $(FORCE_FLAG)
 
@@ -56,3 +56,15 @@ report: venv
 ## rebaseline: fresh smoke runs, then rewrite tests/compare/thresholds_smoke.toml (old | new printed)
 rebaseline: venv
 	@$(VENV)/bin/python -m powderbench.comparisons.thresholds rebaseline --jobs $(JOBS) $(FORCE_FLAG)
+
+## stress: the stability matrix, every case (make test runs its fast part); reports/stability.{md,csv}
+##   make stress [FORCE=1]
+stress: venv
+	@nice -n 10 $(PB) stress $(FORCE_FLAG)
+
+## tradeoff: resolution ladders of the hopper, funnel and vibrated-bed scenes through both
+##   engines (finished rungs reused), then reports/tradeoff.{html,md} and the GCI table
+##   make tradeoff [JOBS=2] [FORCE=1]
+.PHONY: tradeoff
+tradeoff: venv
+	@nice -n 10 $(PB) tradeoff --jobs $(JOBS) --np $(NP) $(FORCE_FLAG)

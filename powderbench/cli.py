@@ -1,4 +1,4 @@
-"""The powderbench command line: `powderbench validate|explain|run|compare|report|dem-check|doctor ...`."""
+"""The powderbench command line: `powderbench validate|explain|run|compare|report|stress|sweep|tradeoff|dem-check|doctor ...`."""
 from __future__ import annotations
 
 import argparse
@@ -122,6 +122,8 @@ def apply_overrides(scene, assignments: list[str]):
         value = node[keys[-1]]
         names.append(_variant_part(keys[-1], value))
     data["sweep"] = None
+    # a --set run is one variant: the ladder (which may name a sweep value) plans other runs
+    data["ladder"] = None
     return parse_scene(data, f"{scene.name} with --set {' '.join(assignments)}"), "+".join(names)
 
 
@@ -201,9 +203,73 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_stress(args: argparse.Namespace) -> int:
+    """The stability matrix (issue 7): every case against its written expectation; exit
+    1 if any case misses it."""
+    from .stress import matrix, runner, table
+    try:
+        cases = matrix.select(args.case, fast=args.fast)
+    except KeyError as err:
+        print(f"ERROR {err.args[0]}")
+        return 2
+    observed = runner.run_matrix(cases, force=args.force)
+    frame = table.write(table.collect())
+    shown = frame[frame["case"].isin([c.id for c in cases])]
+    with __import__("pandas").option_context("display.max_colwidth", 60, "display.width", 200):
+        print(shown[["case", "engine", "expected", "observed", "met", "time step reached",
+                     "message"]].to_string(index=False))
+    missed = [o.case for o in observed if not o.met]
+    print(f"\n{len(observed) - len(missed)} of {len(observed)} cases meet their expectation"
+          + (f"; missed: {', '.join(missed)}" if missed else "")
+          + "\nwrote reports/stability.md, reports/stability.csv")
+    return 1 if missed else 0
+
+
 def cmd_bench_overhead(args: argparse.Namespace) -> int:
     from .continuum.benchmark import main as bench
     return bench(args.steps, args.repeats)
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """Run one scene's ladder through one engine (issue 8), then its GCI lines."""
+    from .tradeoff import report as tradeoff_report
+    from .tradeoff.sweep import sweep
+    try:
+        tasks = sweep([args.scene], (args.engine,), jobs=args.jobs, force=args.force,
+                      np_ranks=args.np)
+    except KeyboardInterrupt:
+        return 130
+    except SceneError as err:
+        print(f"INVALID {err}")
+        return 1
+    if not tasks:
+        return 1
+    results, _, _ = tradeoff_report.analysis.analyse([args.scene])
+    for st in results:   # this engine's ladder only
+        st.ladders = {e: lad for e, lad in st.ladders.items() if e == args.engine}
+    print("\nGCI and observed orders (three finest rungs):")
+    print(tradeoff_report.gci_text(results))
+    return 0 if all(t.status == "complete" for t in tasks) else 1
+
+
+def cmd_tradeoff(args: argparse.Namespace) -> int:
+    """The ladders of the trade-off scenes through both engines, then reports/tradeoff.*"""
+    from .tradeoff import report as tradeoff_report
+    from .tradeoff.sweep import TRADEOFF_SCENES, sweep
+    scenes = args.scenes or list(TRADEOFF_SCENES)
+    wall, status = None, 0
+    if not args.report_only:
+        import time
+        t0 = time.monotonic()
+        try:
+            tasks = sweep(scenes, jobs=args.jobs, force=args.force, np_ranks=args.np)
+        except KeyboardInterrupt:
+            print("interrupted: writing the report of what exists")
+            tasks, status = [], 130
+        wall = time.monotonic() - t0
+        status = status or (0 if all(t.status == "complete" for t in tasks) else 1)
+    tradeoff_report.main(scenes, wall_s=wall)
+    return status
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -258,11 +324,38 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenes", nargs="*", help="shipped scene names (default: all)")
     p.add_argument("--level", default="standard", help="fidelity level (default: standard)")
     p.set_defaults(func=cmd_report)
+    p = sub.add_parser("stress", help="the stability matrix: scenes at the extremes through both "
+                                       "engines, each against its written expectation; "
+                                       "reports/stability.{md,csv}")
+    p.add_argument("--fast", action="store_true", help="only the fast cases (those make test runs)")
+    p.add_argument("--case", action="append", default=[], metavar="ID",
+                   help="run only this case (repeatable)")
+    p.add_argument("--force", action="store_true", help="rerun even recorded cases")
+    p.set_defaults(func=cmd_stress)
     p = sub.add_parser("bench-overhead", help="wall-time ratio: project solver + user library "
                                                "vs the packaged solver, same case, one run")
     p.add_argument("--steps", type=int, default=150)
     p.add_argument("--repeats", type=int, default=3)
     p.set_defaults(func=cmd_bench_overhead)
+    p = sub.add_parser("sweep", help="run a scene's resolution ladder ([ladder] table) through "
+                                      "one engine; results/<scene>/<engine>/ladder<i>/")
+    p.add_argument("scene")
+    p.add_argument("--engine", choices=("continuum", "dem"), required=True)
+    p.add_argument("--jobs", type=int, default=1, help="rungs at a time (default 1)")
+    p.add_argument("--np", type=int, default=1, help="MPI ranks per rung (default 1)")
+    p.add_argument("--force", action="store_true", help="rerun even finished rungs")
+    p.set_defaults(func=cmd_sweep)
+    p = sub.add_parser("tradeoff", help="the ladders of the hopper, funnel and vibrated-bed "
+                                         "scenes through both engines, then reports/tradeoff."
+                                         "{html,md} with the GCI and break-even tables")
+    p.add_argument("scenes", nargs="*", help="scenes (default: conical_hopper slot_hopper "
+                                             "hall_in625 vibrated_bed)")
+    p.add_argument("--jobs", type=int, default=1, help="rungs at a time (default 1)")
+    p.add_argument("--np", type=int, default=1, help="MPI ranks per rung (default 1)")
+    p.add_argument("--force", action="store_true", help="rerun even finished rungs")
+    p.add_argument("--report-only", action="store_true", help="write the report from the "
+                                                              "results as they are (no runs)")
+    p.set_defaults(func=cmd_tradeoff)
     p = sub.add_parser("doctor", help="report what is installed and how to fix what is missing")
     p.set_defaults(func=cmd_doctor)
     return parser

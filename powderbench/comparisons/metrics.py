@@ -141,15 +141,21 @@ def bed_height_over_cycles(ts: pd.DataFrame, frequency_Hz: float | None) -> BedH
         period = 1.0 / frequency_Hz
         # whole cycles of the second half of the run: a vibrated bed takes ~0.1 s to
         # expand to its steady height (measured at 37.1 Hz), which the average must not mix in
+        # (the first half is the start-up; when not one cycle fits there, the whole run
+        # less its first cycle)
         t_mid = t_first + 0.5 * (t_last - t_first)
-        fit = int(math.floor((t_last - t_mid) / period + 1e-9))
-        if fit < 1:
+        cycles = int(math.floor((t_last - t_mid) / period + 1e-9))
+        skipped = ""
+        if cycles < 1:
             fit = int(math.floor((t_last - t_first) / period + 1e-9))
-        cycles = fit - SKIP_CYCLES if fit >= SKIP_CYCLES + 1 else fit
+            cycles = fit - SKIP_CYCLES if fit >= SKIP_CYCLES + 1 else fit
+            skipped = ", first cycle skipped" if fit > cycles else ""
+        else:
+            skipped = ", second half of the run"
         if cycles >= 1:
             t0 = t_last - cycles * period
             rule = (f"{cycles} whole cycle{'s' if cycles > 1 else ''} of {1000 * period:.3g} ms "
-                    f"ending at t = {t_last:.3g} s" + (", first cycle skipped" if fit > cycles else ""))
+                    f"ending at t = {t_last:.3g} s" + skipped)
         else:
             t0 = t_first
             rule = f"run shorter than one cycle ({1000 * period:.3g} ms): all {len(t)} samples"

@@ -449,6 +449,25 @@ def _reference_notes(frame: pd.DataFrame) -> list[str]:
     return notes
 
 
+_STABILITY_NOTE = ("each case of `powderbench stress` against its written expectation "
+                   "(reports/stability.csv has the full messages)")
+
+
+def stability_table(root: Path = RESULTS, out: Path = REPORTS) -> pd.DataFrame | None:
+    """The stability matrix's table when its results (results/stress/) or a written
+    reports/stability.csv exist, else None; messages cut to one short line."""
+    from ..stress import table as stability
+    observed = stability.collect(root / "stress")
+    if observed:
+        return stability.frame(observed, stability.MESSAGE_CHARS).drop(columns=["what"])
+    csv = out / "stability.csv"
+    if csv.exists():
+        frame = pd.read_csv(csv).drop(columns=["what"], errors="ignore")
+        frame["message"] = frame["message"].astype(str).str.slice(0, stability.MESSAGE_CHARS)
+        return frame
+    return None
+
+
 def write_report(level: str, scenes: list[str] | None = None, job_failures: dict | None = None,
                  compare_status: dict | None = None, root: Path = RESULTS,
                  out: Path = REPORTS) -> list[Path]:
@@ -533,6 +552,10 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
            "", "## Figures", ""]
     for title, p in figures:
         md += [f"### {title}", "", f"![{title}](figures/{p.name})", ""]
+    stability = stability_table(root, out)
+    if stability is not None:
+        md += ["## Stability matrix (issue 7)", "", _STABILITY_NOTE, "",
+               markdown_table(stability), ""]
     md += ["## How the numbers are made", ""] + [f"- {m}" for m in method] + \
           [f"- Bed-height windows used: {'; '.join(bed_rules)}" if bed_rules else ""] + [
           "", f"Regenerate: `make report FIDELITY={level}` (or `make compare FIDELITY={level}`)."]
@@ -558,6 +581,9 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
     h.append(html_table(costs, str(st)))
     h.append("<h2>References</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")
     h.append("<h2>Eq 41</h2><ul>" + "".join(f"<li>{html.escape(x)}</li>" for x in eq41_lines) + "</ul>")
+    if stability is not None:
+        h.append("<h2>Stability matrix (issue 7)</h2>")
+        h.append(html_table(stability, _STABILITY_NOTE))
     h.append("<h2>How the numbers are made</h2><ul>" + "".join(f"<li>{html.escape(m)}</li>" for m in method)
              + "</ul></body></html>")
     html_path = out / "report.html"

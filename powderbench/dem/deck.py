@@ -170,7 +170,8 @@ def fill_deck(plan: DemPlan, layout: Layout, max_rounds: int = 12) -> str:
         "variable nin equal count(all,ins)",
         "variable want equal ${nin}+${N}-${na}",
         f"fix ins all insert/pack seed {o.seed} distributiontemplate pdd maxattempt 300 "
-        "insert_every once overlapcheck yes all_in no vel constant 0 0 0 region ins "
+        f"insert_every once overlapcheck {'yes' if o.insertion_overlap_check else 'no'} "
+        "all_in no vel constant 0 0 0 region ins "
         "particles_in_region ${want} ntry_mc 20000",
         f"run {rounds}",
         "unfix ins",

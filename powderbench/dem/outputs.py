@@ -134,6 +134,23 @@ def read_dump_table(path: Path) -> pd.DataFrame:
     return pd.DataFrame(data, columns=header)
 
 
+def max_overlap_diameters(table: pd.DataFrame) -> float:
+    """Largest particle-particle overlap (r_i + r_j - |x_i - x_j|) over the mean diameter
+    in a dump with x, y, z, radius (periodic images are not paired: a slab's seam can
+    only hide an overlap, never invent one)."""
+    if len(table) < 2:
+        return 0.0
+    from scipy.spatial import cKDTree
+    xyz = table[["x", "y", "z"]].to_numpy()
+    r = table["radius"].to_numpy()
+    pairs = cKDTree(xyz).query_pairs(2 * float(r.max()), output_type="ndarray")
+    if len(pairs) == 0:
+        return 0.0
+    gap = np.linalg.norm(xyz[pairs[:, 0]] - xyz[pairs[:, 1]], axis=1)
+    overlap = r[pairs[:, 0]] + r[pairs[:, 1]] - gap
+    return max(0.0, float(overlap.max()) / (2 * float(r.mean())))
+
+
 # ----------------------------------------------------------------------- bed height
 def bed_height_series(snapshots: dict[int, np.ndarray], steps: list[int], particle_volume_m3: float,
                       slice_m: float, area_m2: float, top_m: float) -> list[float]:

@@ -7,7 +7,11 @@ them against independent Python references. The rules:
       T_R = pi R sqrt(rho / G) / (0.1631 nu + 0.8766),   G = E / (2 (1 + nu)).
 - Time step: dt = f T_R with f = `time_step_fraction` (default 0.2; the usual range is
   0.1-0.4); a time step above 0.3 T_R is refused. When a wall vibrates, dt is shortened
-  so that one period is a whole number of steps (a multiple of 16).
+  so that one period is a whole number of steps (a multiple of 16), and at least
+  MIN_STEPS_PER_PERIOD (20) of them: a period of fewer steps is refined to the next
+  multiple of 16 above 20 (32), with a warning naming both step counts, because the wall's
+  sinusoidal motion is integrated with an error of order (2 pi / steps)^2 per period
+  (at 16 steps 15% of the peak speed; at 32, 4%).
 - Young's modulus softened for cost: E_dem = min(E_real, E_eps), where E_eps is the
   modulus at which a head-on Hertz impact of two DEM particles at the scene's
   characteristic speed v_c overlaps by eps = `overlap_fraction` (default 1%) of the
@@ -42,6 +46,9 @@ from dataclasses import dataclass
 
 #: the time step may be at most this fraction of the Rayleigh time
 MAX_TIME_STEP_FRACTION = 0.3
+#: a vibration period is resolved by at least this many time steps (issue 7); fewer are
+#: refined (not refused: the finer step is always safe, only dearer)
+MIN_STEPS_PER_PERIOD = 20
 
 
 @dataclass(frozen=True)
@@ -60,6 +67,8 @@ class DemOptions:
     empty_fraction: float = 0.005       # a hopper counts as emptied below this share
     seed: int = 32452843                # insertion seed (a prime > 10000)
     cohesion_stiffness_ratio: float = 3.0  # Hertz / cohesion force at eps d, at least
+    insertion_overlap_check: bool = True  # LIGGGHTS insert/pack overlapcheck; off only to
+                                        # test that an overlapping insertion is caught
 
 
 class DemRefusal(ValueError):
@@ -166,6 +175,7 @@ class TimeStep:
     fraction: float              # dt / T_R actually used
     steps_per_period: int | None  # when a wall vibrates
     rule: str
+    refined: str = ""            # why dt was refined below f T_R for a vibration, if it was
 
 
 def choose_time_step(rayleigh_s: float, options: DemOptions,
@@ -188,8 +198,16 @@ def choose_time_step(rayleigh_s: float, options: DemOptions,
             f"<= {MAX_TIME_STEP_FRACTION} x Rayleigh time = "
             f"{MAX_TIME_STEP_FRACTION * rayleigh_s:.4g} s; unit {unit}")
     steps = None
+    refined = ""
     if vibration_period_s:
-        steps = 16 * math.ceil(vibration_period_s / dt / 16)
+        natural = vibration_period_s / dt
+        steps = 16 * math.ceil(max(natural, MIN_STEPS_PER_PERIOD) / 16)
+        if natural < MIN_STEPS_PER_PERIOD:
+            refined = (f"vibration period {vibration_period_s:.4g} s is {natural:.3g} time steps "
+                       f"of {dt:.4g} s, under {MIN_STEPS_PER_PERIOD}: the time step is refined "
+                       f"to period / {steps} = {vibration_period_s / steps:.4g} s "
+                       f"({vibration_period_s / steps / rayleigh_s:.3g} of the Rayleigh time), "
+                       f"{steps / natural:.3g} x the cost")
         dt = vibration_period_s / steps
         rule += f", shortened to {steps} steps per vibration period"
-    return TimeStep(dt, rayleigh_s, dt / rayleigh_s, steps, rule)
+    return TimeStep(dt, rayleigh_s, dt / rayleigh_s, steps, rule, refined)

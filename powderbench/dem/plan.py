@@ -30,6 +30,12 @@ from .physics import DemOptions, DemRefusal
 OUTPUT_ROWS = 100
 #: restart files written over a run (the resume granularity)
 RESTARTS_PER_RUN = 20
+#: a duct narrower than this many DEM diameters is expected to jam (issue 7): warned
+MIN_DUCT_GAP_DIAMETERS = 3.0
+#: the settled fill's largest particle-particle overlap, in diameters, at most: 5 x the
+#: 1% impact overlap the softened modulus is chosen for (physics.py); a larger overlap
+#: is stored elastic energy the main phase would release as a blast
+MAX_SETTLED_OVERLAP = 0.05
 
 
 @dataclass(frozen=True)
@@ -250,6 +256,13 @@ def plan_run(scene: Scene, level_name: str, options: DemOptions | None = None) -
 
     # contact parameters -----------------------------------------------------------
     gmag = math.sqrt(sum(c * c for c in scene.operations.gravity_m_s2))
+    if gmag == 0:
+        # the fill is poured and settled under gravity (deck.fill_deck: settled below a
+        # kinetic energy of m (0.02 sqrt(g d))^2 / 2), and a hopper's stall time is a
+        # free-fall time: with g = 0 the fill would float and never settle
+        raise DemRefusal(f"operations.gravity_m_s2 = {tuple(scene.operations.gravity_m_s2)}: "
+                         "zero gravity; the DEM pours and settles its fill under gravity, so "
+                         "an unsettled fill would float; allowed |g| > 0; unit m/s2")
     passage = g.passage_m()
     v_flow = math.sqrt(gmag * passage)
     speeds = _sweep_speeds(scene)
@@ -296,6 +309,14 @@ def plan_run(scene: Scene, level_name: str, options: DemOptions | None = None) -
         warnings.append("walls vibrate at different frequencies: the time step divides the "
                         "first one's period only")
     ts = physics.choose_time_step(rayleigh, options, vibs[0].period_s if vibs else None)
+    if ts.refined:
+        warnings.append(f"operations.vibration.0.frequency_Hz = {vibs[0].frequency_Hz:g} Hz: "
+                        + ts.refined)
+    if not options.insertion_overlap_check:
+        warnings.append("options.insertion_overlap_check = False: particles are inserted "
+                        "overlapping; their elastic energy is dissipated while the fill "
+                        "settles, and the settled fill's overlap is checked (at most "
+                        f"{MAX_SETTLED_OVERLAP:g} d) before the main phase")
 
     target = level.simulated_time_s
     out_steps = max(1, round(target / OUTPUT_ROWS / ts.dt_s))
@@ -305,7 +326,11 @@ def plan_run(scene: Scene, level_name: str, options: DemOptions | None = None) -
     restart_unit = ts.steps_per_period if vibs else out_steps
     restart_steps = restart_unit * max(1, round(total_steps / RESTARTS_PER_RUN / restart_unit))
 
-    if passage / d < 5:
+    if isinstance(g, WavyDuct) and passage / d < MIN_DUCT_GAP_DIAMETERS:
+        warnings.append(f"geometry.duct_gap_m = {passage:g} m is {passage / d:.3g} DEM "
+                        f"diameters ({d:.4g} m), under {MIN_DUCT_GAP_DIAMETERS:g}: jamming is "
+                        "expected, and an arrested flow is a result of the run, not a crash")
+    elif passage / d < 5:
         warnings.append(f"the narrowest opening is {passage / d:.3g} DEM diameters: flow may "
                         "arch and stop (Beverloo holds above about 5-6 d)")
     return DemPlan(

@@ -39,10 +39,15 @@ from . import outputs
 from .deck import fill_deck, main_deck
 from .layout import Layout, build_layout
 from .physics import DemOptions, DemRefusal
-from .plan import DemPlan, full_size_projection, plan_run
+from .plan import MAX_SETTLED_OVERLAP, DemPlan, full_size_projection, plan_run
 
 LIGGGHTS = "liggghts"
 ENGINE = "dem"
+#: a LIGGGHTS process whose screen output has not grown for this long (wall clock) is
+#: stopped and the run recorded "failed" with its last lines (issue 7: no hangs). Every
+#: phase prints a thermo line at least every plan.output_steps (1/100 of the run), so a
+#: healthy run is never silent this long at the levels' budgets.
+WATCHDOG_S = 300.0
 #: files and folders a run creates (and a fresh run removes); variant folders are kept
 RUN_FILES = ("meshes", "restart", "dumps", "in.fill", "in.main", "state.json", "run.json",
              "timeseries.csv", "settled.dump")
@@ -245,10 +250,19 @@ class _Run:
         with open(screen, "w") as out:
             proc = subprocess.Popen(cmd, cwd=self.dir, stdout=out, stderr=subprocess.STDOUT,
                                     stdin=subprocess.DEVNULL, start_new_session=True)
+            size, changed = -1, time.monotonic()
+            stalled = False
             try:
                 while proc.poll() is None:
                     self.peak_MiB = max(self.peak_MiB, _rss_MiB(_descendants(proc.pid)))
                     monitor(screen)
+                    now_size = screen.stat().st_size if screen.exists() else 0
+                    if now_size != size:
+                        size, changed = now_size, time.monotonic()
+                    elif time.monotonic() - changed > WATCHDOG_S:
+                        stalled = True
+                        _stop(proc)
+                        break
                     time.sleep(0.5)
             except BaseException:
                 _stop(proc)
@@ -263,6 +277,12 @@ class _Run:
         version = outputs.engine_version(text)
         if version:
             self._version = version
+        if stalled:
+            # an ERROR line: the phases report it as the run's failure message, verbatim
+            text += (f"\nERROR: watchdog: no new LIGGGHTS output for {WATCHDOG_S:g} s (wall "
+                     f"clock) in {seg}; stopped. Last output: "
+                     + " | ".join(text.strip().splitlines()[-5:]) + "\n")
+            return -9, text
         return proc.returncode, text
 
 
@@ -443,6 +463,8 @@ def _fill_phase(run: _Run, plan: DemPlan, layout: Layout) -> dict:
     state = run.read_state()
     if state.get("fill") and (run.dir / "restart" / "settled.restart").exists():
         state.pop("failed", None)  # a failed main phase is retried from its restart files
+        if _overlap_failure(state["fill"]):
+            state["failed"] = _overlap_failure(state["fill"])
         return state
     state = {"segments": []}
     for m in layout.meshes:
@@ -489,8 +511,23 @@ def _fill_phase(run: _Run, plan: DemPlan, layout: Layout) -> dict:
             (run.dir / "log.fill.txt").read_text(errors="replace")),
     }
     state["chunks"] = {}
+    state["fill"]["max_overlap_diameters"] = outputs.max_overlap_diameters(
+        outputs.read_dump_table(run.dir / "settled.dump"))
+    if _overlap_failure(state["fill"]):
+        state["failed"] = _overlap_failure(state["fill"])
     run.write_state(state)
     return state
+
+
+def _overlap_failure(fill: dict) -> str:
+    """The settled fill's overlap check (issue 7): stored elastic energy would start the
+    main phase with a blast, so such a fill stops the run."""
+    overlap = fill.get("max_overlap_diameters", 0.0)
+    if overlap <= MAX_SETTLED_OVERLAP:
+        return ""
+    return (f"the settled fill has particles overlapping by {overlap:.3g} d, above "
+            f"{MAX_SETTLED_OVERLAP:g} d (the largest overlap the softened modulus allows for): "
+            "an overlapping insertion that did not relax")
 
 
 def _float(x) -> float | None:

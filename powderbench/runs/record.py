@@ -12,6 +12,7 @@ import json
 import math
 import os
 import resource
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Iterable
@@ -26,9 +27,26 @@ TIMESERIES_COLUMNS = ("t_s", "mass_in_domain_kg", "mass_out_kg", "bed_height_m")
 STATUSES = ("running", "complete", "failed", "interrupted", "refused")
 
 
+#: the folder run_dir places results in; results_under() moves it for a block of runs
+_ROOT: list[Path] = [RESULTS]
+
+
+@contextmanager
+def results_under(root: Path):
+    """Every run_dir() inside the block lies below `root` instead of results/: the
+    stability matrix (powderbench.stress) runs the engines' own entry points into
+    results/stress/<case>/, so its extreme variants never mix with (or are reused as)
+    the normal results that the comparison layer collects."""
+    _ROOT.append(Path(root))
+    try:
+        yield Path(root)
+    finally:
+        _ROOT.pop()
+
+
 def run_dir(scene: str, engine: str, level: str, variant: str | None = None) -> Path:
     """results/<scene>/<engine>/<level>/ (a variant, e.g. one sweep value, below it)."""
-    base = RESULTS / scene / engine / level
+    base = _ROOT[-1] / scene / engine / level
     return base / variant if variant else base
 
 

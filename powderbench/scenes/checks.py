@@ -119,8 +119,107 @@ def sweep_problems(scene: Scene) -> list[Problem]:
     return []
 
 
+#: a ladder needs three rungs for an observed order (Roache), refined by a constant ratio of
+#: at least 1.5 (smaller ratios leave the differences between rungs inside the noise)
+LADDER_MIN_RUNGS = 3
+LADDER_MIN_RATIO = 1.5
+LADDER_RATIO_TOLERANCE = 0.02    # relative: "constant" ratio up to rounding in the file
+
+
+def _inside(v: float, lower: float, upper: float | None, lower_inclusive: bool) -> bool:
+    return (v >= lower if lower_inclusive else v > lower) and (upper is None or v <= upper)
+
+
+def _bounds(lower: float, upper: float | None, lower_inclusive: bool) -> str:
+    if upper is None:
+        return f"{'>=' if lower_inclusive else '>'} {lower:g}"
+    return f"{'[' if lower_inclusive else '('}{lower:g}, {upper:g}]"
+
+
+def _ratio_problems(field: str, values: tuple[float, ...], unit: str, increasing: bool,
+                    lower: float, upper: float | None = None,
+                    lower_inclusive: bool = False) -> list[Problem]:
+    """Problems of one ladder list: enough rungs, inside the bounds, ordered coarse to
+    fine, with one refinement ratio >= LADDER_MIN_RATIO."""
+    bounds = _bounds(lower, upper, lower_inclusive)
+    if any(not _inside(v, lower, upper, lower_inclusive) for v in values):
+        return [Problem(field, list(values), f"every rung must be {bounds}; unit {unit}"
+                        .replace("be (", "be in (").replace("be [", "be in ["))]
+    if len(values) < LADDER_MIN_RUNGS:
+        return [Problem(field, list(values), f"needs at least {LADDER_MIN_RUNGS} rungs (an "
+                        f"observed order needs three); allowed: {LADDER_MIN_RUNGS} or more "
+                        f"values {bounds}; unit {unit}")]
+    ratios = [b / a if increasing else a / b for a, b in zip(values, values[1:])]
+    order = "increasing (coarse to fine)" if increasing else "decreasing (coarse to fine)"
+    if any(r <= 1 for r in ratios):
+        return [Problem(field, list(values), f"must be strictly {order}; unit {unit}")]
+    r0 = ratios[0]
+    if r0 < LADDER_MIN_RATIO * (1 - 1e-4):  # 1e-4: a ratio written with 5 digits
+        return [Problem(field, list(values), f"refinement ratio {r0:.6g} between rungs 0 and 1; "
+                        f"allowed >= {LADDER_MIN_RATIO:g}; unit 1 (ratio of {unit})")]
+    if any(abs(r / r0 - 1) > LADDER_RATIO_TOLERANCE for r in ratios):
+        shown = ", ".join(f"{r:.4g}" for r in ratios)
+        return [Problem(field, list(values), f"refinement ratios {shown} are not constant; "
+                        f"allowed: one ratio >= {LADDER_MIN_RATIO:g} within "
+                        f"{100 * LADDER_RATIO_TOLERANCE:g}%, e.g. h, h/r, h/r^2; unit 1 "
+                        f"(ratio of {unit})")]
+    return []
+
+
+def ladder_problems(scene: Scene) -> list[Problem]:
+    lad = scene.ladder
+    if lad is None:
+        return []
+    out = []
+    if lad.base_level not in scene.levels:
+        return [Problem("ladder.base_level", lad.base_level,
+                        f"not a level of the scene; allowed: {', '.join(scene.levels)}")]
+    if lad.continuum_cell_size_m is not None:
+        out += _ratio_problems("ladder.continuum_cell_size_m", lad.continuum_cell_size_m, "m",
+                               increasing=False, lower=0.0)
+    # (values, finer is larger, lower bound, upper bound, lower bound allowed)
+    dem = {"dem_diameter_scale": (lad.dem_diameter_scale, False, 1.0, None, True),
+           "dem_fill_fraction": (lad.dem_fill_fraction, True, 0.0, 1.0, False)}
+    varying = [k for k, (v, *_) in dem.items() if v is not None and len(v) > 1]
+    if len(varying) > 1:
+        out.append(Problem("ladder.dem_diameter_scale", list(lad.dem_diameter_scale),
+                           "a DEM ladder varies one knob, so that its refinement ratio is "
+                           "defined: give ladder.dem_fill_fraction (or this) as one value; "
+                           "unit 1"))
+    for key, (values, increasing, lower, upper, inclusive) in dem.items():
+        if values is None:
+            continue
+        if key in varying:
+            out += _ratio_problems(f"ladder.{key}", values, "1", increasing, lower, upper, inclusive)
+        elif any(not _inside(v, lower, upper, inclusive) for v in values):
+            out.append(Problem(f"ladder.{key}", list(values),
+                               f"must be {_bounds(lower, upper, inclusive)}; unit 1"))
+    if lad.dem_diameter_scale:
+        passage, d = scene.geometry.passage_m(), scene.powder.mean_diameter_m
+        big = max(lad.dem_diameter_scale)
+        if big * d >= passage:
+            out.append(Problem("ladder.dem_diameter_scale", list(lad.dem_diameter_scale),
+                               f"the largest DEM particles ({big * d:.6g} m) would not pass the "
+                               f"opening of {passage:.6g} m; allowed < {passage / d:.6g}; unit 1"))
+    if scene.sweep is not None and lad.sweep_value is None and \
+            (lad.continuum_cell_size_m or varying):
+        out.append(Problem("ladder.sweep_value", None,
+                           f"the scene sweeps {scene.sweep.field}: say at which value the "
+                           f"ladder runs; allowed: a number, e.g. one of "
+                           f"{', '.join(f'{v:g}' for v in scene.sweep.values)}"))
+    if lad.sweep_value is not None and scene.sweep is None:
+        out.append(Problem("ladder.sweep_value", lad.sweep_value,
+                           "the scene has no [sweep]; remove ladder.sweep_value"))
+    models = {m for v in scene.operations.vibration for m in v.models}
+    if lad.vibration_model is not None and lad.vibration_model not in models:
+        out.append(Problem("ladder.vibration_model", lad.vibration_model,
+                           f"the scene's vibrations use {', '.join(sorted(models)) or 'no model'}; "
+                           "allowed: one of those"))
+    return out
+
+
 ALL_CHECKS = (packing_problems, size_problems, operation_problems, fill_problems,
-              level_problems, sweep_problems)
+              level_problems, sweep_problems, ladder_problems)
 
 
 def scene_problems(scene: Scene) -> list[Problem]:

@@ -50,8 +50,11 @@ def load_scene(name_or_path: str | Path) -> Scene:
 
 
 def scene_hash(scene: Scene) -> str:
-    """Stable hash of the scene's validated content (defaults included), for reuse checks."""
-    canonical = json.dumps(scene.model_dump(mode="json"), sort_keys=True)
+    """Stable hash of the scene's validated content (defaults included), for reuse checks.
+
+    The ladder is left out: it plans extra runs and changes none, so adding or editing it
+    keeps every existing result of the scene valid (each rung hashes its own scene)."""
+    canonical = json.dumps(scene.model_dump(mode="json", exclude={"ladder"}), sort_keys=True)
     return hashlib.sha256(canonical.encode()).hexdigest()[:16]
 
 

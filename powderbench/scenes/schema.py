@@ -114,6 +114,36 @@ class Sweep(_Strict):
     values: tuple[float, ...]
 
 
+class Ladder(_Strict):
+    """Resolution ladders of one scene (issue 8): the rungs `powderbench sweep` runs, coarse
+    to fine, each an ordinary level built from `base_level` with only the ladder's knob
+    changed. Continuum rungs refine the mesh; DEM rungs undo one reduction (larger
+    particles or a smaller fill / narrower box) step by step. A constant ratio between
+    rungs (>= 1.5, checks.py) is what Richardson extrapolation and Roache's GCI assume."""
+
+    base_level: str = Field("standard", description="level the rungs are built from")
+    continuum_cell_size_m: tuple[float, ...] | None = quantity(
+        "m", "continuum mesh spacing of each rung, coarse to fine", default=None)
+    continuum_simulated_time_s: float | None = quantity(
+        "s", "simulated time of every continuum rung (default: the base level's)",
+        default=None, gt=0)
+    dem_diameter_scale: tuple[float, ...] | None = quantity(
+        "1", "DEM diameter / powder diameter of each rung, coarse to fine (or one value for all)",
+        default=None)
+    dem_fill_fraction: tuple[float, ...] | None = quantity(
+        "1", "DEM fill (box-width) share of each rung, coarse to fine (or one value for all)",
+        default=None)
+    dem_simulated_time_s: float | None = quantity(
+        "s", "simulated time of every DEM rung (default: the base level's)", default=None, gt=0)
+    dem_max_particles: int | None = quantity(
+        "1", "particle budget of every DEM rung (default: the base level's)", default=None, gt=0)
+    sweep_value: float | None = Field(
+        None, description="value of the scene's sweep field the ladder runs at (a scene with "
+                          "a sweep runs its ladder at one point of it)")
+    vibration_model: Literal["wall_heat_flux", "sinusoidal_gravity"] | None = Field(
+        None, description="the one continuum vibration representation the ladder runs")
+
+
 Measure = Literal["discharge", "time_to_empty", "bed_height"]
 Geometry = Annotated[Union[ConicalFunnel, SlotHopper, VibratedBox, WavyDuct],
                      Field(discriminator="kind")]
@@ -132,3 +162,4 @@ class Scene(_Strict):
     measure: tuple[Measure, ...]
     sweep: Sweep | None = None
     levels: dict[str, Level]
+    ladder: Ladder | None = None

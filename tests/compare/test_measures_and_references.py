@@ -34,10 +34,23 @@ def bed_series(freq=25.0, cycles=4.0, mean=0.03, amp=0.002, n=2001):
 
 def test_bed_height_over_whole_cycles_is_the_mean_with_rms_spread():
     bed = metrics.bed_height_over_cycles(bed_series(), 25.0)
-    assert bed.cycles == 3                      # 4 fit, the first is skipped
-    assert bed.t_start_s == pytest.approx(1 / 25.0)
+    assert bed.cycles == 2                      # the 2 whole cycles of the second half
+    assert bed.t_start_s == pytest.approx(2 / 25.0)
+    assert "second half" in bed.rule
     assert bed.mean_m == pytest.approx(0.03, abs=1e-9)     # whole cycles: the sine averages out
     assert bed.std_m == pytest.approx(0.002 / math.sqrt(2), rel=1e-4)
+
+
+def test_bed_height_uses_the_whole_cycles_of_the_second_half():
+    bed = metrics.bed_height_over_cycles(bed_series(cycles=2.5), 25.0)
+    # the second half is 1.25 cycles long: one whole cycle, ending at the last sample
+    assert bed.cycles == 1 and bed.t_start_s == pytest.approx(1.5 / 25.0)
+
+
+def test_bed_height_falls_back_to_the_whole_run_less_its_first_cycle():
+    bed = metrics.bed_height_over_cycles(bed_series(cycles=1.6), 25.0)
+    # the second half (0.8 cycles) holds no whole cycle: the whole run (1 cycle fits, kept)
+    assert bed.cycles == 1 and "second half" not in bed.rule
 
 
 def test_bed_height_short_run_uses_all_samples_and_says_so():

@@ -1,0 +1,156 @@
+"""The stability matrix of issue 7 as data: small variants of the shipped scenes at the
+extremes, each with the outcome it must have written beside it.
+
+A case is a shipped scene, `--set` overrides of its fields (the same dotted FIELD=VALUE
+as `powderbench run --set`, so a case can be rerun by hand), optional engine knobs
+(settings that are not scene fields) and an expectation:
+
+- "completes": the run finishes and stays within bounds (0 <= alpha <= alphaMax + 0.01,
+  Theta >= 0, no NaN/Inf, mass balance < 1e-3; DEM: exact particle count balance);
+- "warns":     completes within bounds, and a warning or message contains `fragment`;
+- "refused":   nothing runs; the refusal message contains `fragment`;
+- "stops":     the run stops (status failed) with a message containing `fragment`.
+
+Cases are cheap: the smoke level, shortened further by overriding levels.smoke.* where a
+case's time step is small. `fast` cases (refusals and a few runs of seconds) run in
+`make test`; all run in `make stress`.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass, field
+
+OUTCOMES = ("completes", "warns", "refused", "stops")
+
+#: Inconel 625 in the scenes: rho_s = 8501.2 kg/m3 against air at 1.2 kg/m3
+_INCONEL_DIFFERENCE = 8501.2 - 1.2
+_DENSITY_100X_SMALLER = 1.2 + _INCONEL_DIFFERENCE / 100   # 86.2 kg/m3
+
+
+@dataclass(frozen=True)
+class Expect:
+    outcome: str
+    fragment: str = ""      # required (case-insensitive) in the message / warnings
+
+    def __post_init__(self) -> None:
+        if self.outcome not in OUTCOMES:
+            raise ValueError(f"expected outcome {self.outcome!r}: allowed {', '.join(OUTCOMES)}")
+        if self.outcome != "completes" and not self.fragment:
+            raise ValueError(f"expected outcome {self.outcome!r} needs a message fragment")
+
+    def text(self) -> str:
+        return self.outcome + (f' "{self.fragment}"' if self.fragment else "")
+
+
+@dataclass(frozen=True)
+class Case:
+    id: str
+    engine: str                       # "continuum" or "dem"
+    scene: str                        # a shipped scene
+    what: str                         # the extreme, in words
+    expect: Expect
+    overrides: tuple[str, ...] = ()   # FIELD=VALUE, as powderbench run --set
+    #: engine settings that are not scene fields, "module.NAME": value, set for this case
+    #: only (e.g. the continuum's Courant number); they are part of the case's hash
+    knobs: dict = field(default_factory=dict)
+    dem_options: dict = field(default_factory=dict)   # DemOptions fields
+    fast: bool = False
+    level: str = "smoke"
+
+    def hash(self) -> str:
+        """Of everything that changes the run or its judgement (not the wording of `what`)."""
+        fields = {k: v for k, v in asdict(self).items() if k != "what"}
+        return hashlib.sha256(json.dumps(fields, sort_keys=True, default=str)
+                              .encode()).hexdigest()[:16]
+
+
+_CASE = "powderbench.continuum.case"
+
+CASES: tuple[Case, ...] = (
+    # ------------------------------------------------------------------- continuum
+    Case("c_alpha_at_max", "continuum", "hall_in625",
+         "initial solids fraction at the packing limit alphaMax = 0.62",
+         Expect("completes"), ("fill.solids_fraction=0.62",), fast=True),
+    Case("c_alpha_below_max", "continuum", "hall_in625",
+         "initial solids fraction alphaMax - 1e-3 = 0.619",
+         Expect("completes"), ("fill.solids_fraction=0.619",)),
+    Case("c_theta_zero", "continuum", "hall_in625",
+         "granular temperature initialised to 0 (and 0 at the inflow)",
+         Expect("completes"), knobs={f"{_CASE}.THETA_FLOOR_M2_S2": 0.0}),
+    Case("c_vib_10kHz", "continuum", "vibrated_bed",
+         "floor vibrated at 10 kHz, 1 um (Gamma = 400), both representations, 20 periods",
+         Expect("completes"),
+         ("operations.vibration.0.frequency_Hz=10000", "operations.vibration.0.amplitude_m=1e-6",
+          "levels.smoke.simulated_time_s=0.002")),
+    Case("c_vib_zero_amplitude", "continuum", "vibrated_bed",
+         "vibration at 25 Hz with zero amplitude",
+         Expect("refused", "needs an amplitude"), ("operations.vibration.0.amplitude_m=0",),
+         fast=True),
+    Case("c_d_5um", "continuum", "hall_alsi10mg",
+         "5 um AlSi10Mg (Geldart C, cohesive) in the Hall funnel",
+         Expect("completes"), ("powder.mean_diameter_m=5e-6",)),
+    Case("c_d_5mm", "continuum", "conical_hopper",
+         "5 mm beads in the conical hopper (24 mm orifice, 4 mm cells)",
+         Expect("completes"), ("powder.mean_diameter_m=5e-3",)),
+    # cohesion off: hall_in625 gives no F_ip, and the Geldart class (A at this density)
+    # would switch cohesion on; the case isolates the density
+    Case("c_density_100x_smaller", "continuum", "hall_in625",
+         f"rho_s - rho_g 100 x smaller than Inconel's (rho_s = {_DENSITY_100X_SMALLER:g} kg/m3)",
+         Expect("completes"),
+         (f"powder.solid_density_kg_m3={_DENSITY_100X_SMALLER:g}", 'powder.cohesion.mode="off"',
+          "fill.mass_kg=5e-4"),),
+    Case("c_courant_4x", "continuum", "hall_in625",
+         "maxCo 1.2, 4 x the scenes' 0.3", Expect("completes"),
+         knobs={f"{_CASE}.MAX_COURANT": 1.2}),
+    Case("c_precession_20deg", "continuum", "wavy_duct",
+         "gravity precessing on a 20 degree cone", Expect("completes"),
+         ("operations.manipulation.precession_half_angle_deg=20",)),
+    Case("c_precession_10rad_s", "continuum", "wavy_duct",
+         "precession at 10 rad/s", Expect("completes"),
+         ("operations.manipulation.precession_rate_rad_s=10",)),
+    Case("c_cohesion_vibration", "continuum", "vibrated_bed",
+         "cohesion (F_ip of AlSi10Mg) with a vibrated floor: the paper's stated limit",
+         Expect("warns", "cohesion with vibration"),
+         ('powder.cohesion.mode="on"', "powder.cohesion.interparticle_force_N=1.1e-6",
+          "levels.smoke.simulated_time_s=0.02"), fast=True),
+    # ------------------------------------------------------------------------ DEM
+    Case("d_dt_at_limit", "dem", "conical_hopper",
+         "time step at the stated limit, 0.3 Rayleigh times (allowed: at most 0.3)",
+         Expect("completes"), dem_options={"time_step_fraction": 0.3}, fast=True),
+    Case("d_dt_above_limit", "dem", "conical_hopper",
+         "time step 0.31 Rayleigh times, above the stated 0.3",
+         Expect("refused", "of the Rayleigh time"), dem_options={"time_step_fraction": 0.31},
+         fast=True),
+    Case("d_insert_overlap", "dem", "conical_hopper",
+         "insertion without the overlap check: particles inserted inside each other",
+         Expect("warns", "inserted overlapping"),
+         dem_options={"insertion_overlap_check": False}),
+    Case("d_vib_period_short", "dem", "vibrated_bed",
+         "10 kHz, 1 um: the period is 7 time steps of 0.2 T_R, under 20",
+         Expect("warns", "under 20: the time step is refined"),
+         ("operations.vibration.0.frequency_Hz=10000", "operations.vibration.0.amplitude_m=1e-6",
+          "levels.smoke.simulated_time_s=0.005")),
+    Case("d_zero_gravity", "dem", "conical_hopper", "zero gravity",
+         Expect("refused", "zero gravity"), ("operations.gravity_m_s2=[0.0, 0.0, 0.0]",),
+         fast=True),
+    Case("d_gap_under_3d", "dem", "wavy_duct",
+         "duct gap 1 mm = 2.9 DEM diameters (dem_diameter_scale 10)",
+         Expect("warns", "jamming is expected"), ("levels.smoke.dem_diameter_scale=10",),
+         fast=True),
+)
+
+
+def select(ids: list[str] | None = None, fast: bool = False) -> list[Case]:
+    """The cases by id (all when none given), only the fast ones when asked; an unknown
+    id is an error naming the known ones."""
+    by_id = {c.id: c for c in CASES}
+    if ids:
+        unknown = [i for i in ids if i not in by_id]
+        if unknown:
+            raise KeyError(f"--case {', '.join(unknown)}: no such stress case; allowed: "
+                           + ", ".join(by_id))
+        cases = [by_id[i] for i in ids]
+    else:
+        cases = list(CASES)
+    return [c for c in cases if c.fast] if fast else cases

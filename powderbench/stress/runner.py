@@ -1,0 +1,250 @@
+"""Run the stability matrix through the engines' own entry points.
+
+Each case runs `run_scene` of its engine (the same call as `powderbench run --set`),
+inside results_under(results/stress/<case-id>/), so its results never overwrite or mix
+with the normal ones. What happened is then classified (refused / completes / stops /
+out of bounds / crashed), the bounds are checked again here from run.json, independently
+of the engine's own check, and matched against the case's written expectation.
+
+One case's failure or crash never stops the others. A case whose definition and engine
+code are unchanged reuses its recorded observation (results/stress/<id>/stress.json);
+`force` runs it again. An interrupted case resumes through the engine's own resume.
+"""
+from __future__ import annotations
+
+import importlib
+import json
+import math
+import time
+import traceback
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from ..paths import RESULTS
+from ..runs.record import RunRecord, children_cpu_s, results_under
+from .matrix import Case
+
+STRESS_ROOT = RESULTS / "stress"
+ALPHA_SLACK = 0.01           # issue 7: alpha <= alphaMax + 0.01
+MASS_BALANCE_LIMIT = 1e-3    # issue 7: continuum mass-balance error
+
+
+@dataclass
+class Observed:
+    case: str
+    engine: str
+    scene: str
+    what: str
+    expected: str
+    observed: str                 # refused | completes | stops | out of bounds | crashed | interrupted
+    met: bool
+    why: str                      # why the expectation is (not) met
+    message: str = ""
+    warnings: list[str] = field(default_factory=list)
+    statuses: list[str] = field(default_factory=list)   # one per engine run (variant)
+    steps: int = 0
+    time_step_s: float | None = None
+    simulated_s: float = 0.0
+    target_s: float = 0.0
+    worst_bound: str = ""
+    bounds_ok: bool | None = None
+    cpu_s: float = 0.0
+    wall_s: float = 0.0
+    case_hash: str = ""
+    code_hash: str = ""
+    run_dirs: list[str] = field(default_factory=list)
+
+    def write(self, directory: Path) -> None:
+        directory.mkdir(parents=True, exist_ok=True)
+        (directory / "stress.json").write_text(json.dumps(asdict(self), indent=2, default=str) + "\n")
+
+    @classmethod
+    def read(cls, directory: Path) -> "Observed":
+        return cls(**json.loads((directory / "stress.json").read_text()))
+
+
+# ------------------------------------------------------------------- matching
+def matches(expect, observed: str, message: str, warnings: list[str]) -> tuple[bool, str]:
+    """Does what happened meet the written expectation? (met, why)."""
+    frag = expect.fragment.lower()
+    want = {"completes": "completes", "warns": "completes", "refused": "refused",
+            "stops": "stops"}[expect.outcome]
+    if observed != want:
+        return False, f"expected {expect.text()}, observed {observed}"
+    if expect.outcome == "warns" and frag not in " ".join(warnings + [message]).lower():
+        return False, f"completed, but no warning contains \"{expect.fragment}\""
+    if expect.outcome in ("refused", "stops") and frag not in message.lower():
+        return False, f"{observed}, but the message lacks \"{expect.fragment}\""
+    return True, f"as expected: {expect.text()}"
+
+
+# --------------------------------------------------------------------- bounds
+def check_bounds(record: RunRecord, alpha_max: float) -> tuple[bool, str]:
+    """(within bounds, worst bound in words) from a run record, as issue 7 states them."""
+    problems, parts = [], []
+    if record.engine == "continuum":
+        b = record.extra.get("bounds") or {}
+        if not b:
+            return False, "no bounds recorded (the solver wrote no fieldMinMax)"
+        lo, hi = b.get("alpha_min", math.nan), b.get("alpha_max", math.nan)
+        tmin = b.get("theta_min", math.nan)
+        parts.append(f"alpha [{lo:.3g}, {hi:.4g}] (<= {alpha_max + ALPHA_SLACK:g})")
+        parts.append(f"Theta min {tmin:.3g}")
+        if b.get("nan_seen") or not all(map(math.isfinite, (lo, hi, tmin))):
+            problems.append("NaN/Inf")
+        if lo < 0 or hi > alpha_max + ALPHA_SLACK:
+            problems.append("alpha out of range")
+        if tmin < 0:
+            problems.append("Theta < 0")
+        err = record.mass_balance_error
+        parts.append(f"mass balance {err:.2g}" if err is not None else "mass balance ?")
+        if err is None or not math.isfinite(err) or err > MASS_BALANCE_LIMIT:
+            problems.append("mass balance")
+    else:
+        pb = record.extra.get("particle_balance") or {}
+        n = pb.get("max_abs_error_particles")
+        parts.append(f"particle balance error {n}" if n is not None else "particle balance ?")
+        if n != 0:
+            problems.append("particle balance")
+        ov = (record.extra.get("fill") or {}).get("max_overlap_diameters")
+        if ov is not None:
+            parts.append(f"settled overlap {ov:.2g} d")
+    text = ", ".join(parts) + (f"; OUT: {', '.join(problems)}" if problems else "")
+    return not problems, text
+
+
+# ---------------------------------------------------------------------- knobs
+@contextmanager
+def knobs(settings: dict):
+    """Set module-level engine settings ("package.module.NAME": value) for one case and
+    restore them after. A name that does not exist is an error: a renamed setting must
+    not silently leave the case running the default."""
+    saved = []
+    try:
+        for dotted, value in settings.items():
+            module_name, _, name = dotted.rpartition(".")
+            module = importlib.import_module(module_name)
+            if not hasattr(module, name):
+                raise AttributeError(f"stress knob {dotted}: {module_name} has no {name}")
+            saved.append((module, name, getattr(module, name)))
+            setattr(module, name, value)
+        yield
+    finally:
+        for module, name, old in reversed(saved):
+            setattr(module, name, old)
+
+
+def _code_hash(engine: str) -> str:
+    """The engine's own code hash and this package's (plus the --set parser), so a
+    recorded observation is reused only while nothing that made it changed."""
+    import hashlib
+    module = importlib.import_module({"continuum": "powderbench.continuum.runner",
+                                      "dem": "powderbench.dem.runner"}[engine])
+    h = hashlib.sha256(module.code_hash().encode())
+    here = Path(__file__).resolve().parent
+    for path in sorted(here.glob("*.py")) + [here.parent / "cli.py"]:
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+# ------------------------------------------------------------------------ run
+def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Observed:
+    from ..cli import _engine, apply_overrides
+    from ..scenes import SceneError, load_scene
+    directory = root / case.id
+    code = _code_hash(case.engine)
+    if not force and (directory / "stress.json").exists():
+        try:
+            old = Observed.read(directory)
+            # refusals and crashes cost nothing to repeat: only runs are reused
+            if old.case_hash == case.hash() and old.code_hash == code and \
+                    old.observed not in ("interrupted", "refused", "crashed"):
+                old.what = case.what
+                return old
+        except (ValueError, TypeError):
+            pass
+    base = dict(case=case.id, engine=case.engine, scene=case.scene, what=case.what,
+                expected=case.expect.text(), case_hash=case.hash(), code_hash=code)
+    wall0, cpu0 = time.monotonic(), children_cpu_s()
+    records: list[RunRecord] = []
+    alpha_max = math.nan
+    try:
+        run_scene, refused = _engine(case.engine)
+        kwargs = {"variant": case.id}
+        if case.engine == "dem":
+            from ..dem.physics import DemOptions
+            kwargs["options"] = DemOptions(**case.dem_options)
+        with results_under(directory), knobs(case.knobs):
+            scene, _ = apply_overrides(load_scene(case.scene),
+                                       list(case.overrides))
+            alpha_max = scene.powder.alpha_max
+            # a changed definition (e.g. a knob, which no scene hash sees) runs afresh
+            records = run_scene(scene, case.level, 1, force=force or _changed(directory, case),
+                                **kwargs)
+    except (SceneError, refused) as err:
+        obs = Observed(**base, observed="refused", met=False, why="", message=str(err))
+    except KeyboardInterrupt:
+        Observed(**base, observed="interrupted", met=False, why="interrupted by the user").write(directory)
+        raise
+    except Exception as err:  # noqa: BLE001 - a crash of one case is an observation
+        obs = Observed(**base, observed="crashed", met=False, why="",
+                       message=f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=3)}")
+    else:
+        obs = _from_records(base, records, alpha_max)
+    obs.wall_s = time.monotonic() - wall0
+    obs.cpu_s = sum(r.cpu_s for r in records) or (children_cpu_s() - cpu0)
+    obs.met, obs.why = matches(case.expect, obs.observed, obs.message, obs.warnings)
+    _mark(directory, case)
+    obs.write(directory)
+    return obs
+
+
+def _from_records(base: dict, records: list[RunRecord], alpha_max: float) -> Observed:
+    statuses = [r.status for r in records]
+    bounds = [check_bounds(r, alpha_max) for r in records if r.status in ("complete", "failed")]
+    ok = all(b[0] for b in bounds) if bounds else None
+    messages = [r.message for r in records if r.message]
+    warnings = sorted({w for r in records for w in r.warnings})
+    if any(s == "interrupted" for s in statuses):
+        observed = "interrupted"
+    elif any(s != "complete" for s in statuses):
+        observed = "stops"
+    elif not ok:
+        observed = "out of bounds"   # the engine called it complete; issue 7's bounds did not
+    else:
+        observed = "completes"
+    worst = max(records, key=lambda r: (r.status != "complete", r.steps))
+    return Observed(**base, observed=observed, met=False, why="",
+                    message="; ".join(dict.fromkeys(messages)), warnings=warnings,
+                    statuses=statuses, steps=min(r.steps for r in records),
+                    time_step_s=worst.time_step_s,
+                    simulated_s=min(r.simulated_s for r in records),
+                    target_s=max(r.target_simulated_s for r in records),
+                    worst_bound=" | ".join(b[1] for b in bounds), bounds_ok=ok,
+                    run_dirs=[str(Path(r.extra.get("run_dir", ""))) for r in records
+                              if r.extra.get("run_dir")])
+
+
+def _changed(directory: Path, case: Case) -> bool:
+    marker = directory / "case.hash"
+    return not marker.exists() or marker.read_text().strip() != case.hash()
+
+
+def _mark(directory: Path, case: Case) -> None:
+    directory.mkdir(parents=True, exist_ok=True)
+    (directory / "case.hash").write_text(case.hash() + "\n")
+
+
+def run_matrix(cases: list[Case], force: bool = False, root: Path = STRESS_ROOT,
+               echo=print) -> list[Observed]:
+    """Every case in turn (one solver process at a time); a case's failure or crash is
+    recorded and the next one runs."""
+    out = []
+    for i, case in enumerate(cases, 1):
+        echo(f"[{i}/{len(cases)}] {case.id} ({case.engine}, {case.scene}): {case.what}; "
+             f"expected {case.expect.text()}")
+        obs = run_case(case, force=force, root=root)
+        echo(f"    {'ok  ' if obs.met else 'MISS'} observed {obs.observed}: {obs.why}")
+        out.append(obs)
+    return out

@@ -1,0 +1,348 @@
+"""The trade-off report: reports/tradeoff.md and tradeoff.html with PNG figures in
+reports/tradeoff_figures/. Regenerated from results/ by `powderbench tradeoff` (and
+`--report-only`); never committed. Every table and figure is stamped with the level, the
+commit and the date (comparisons/collect.Stamp), and every rung row names its own level,
+the commit its result was made with and the date of its run.json (sweep.ladder.json).
+"""
+from __future__ import annotations
+
+import html
+import math
+from pathlib import Path
+
+import pandas as pd
+
+from ..comparisons import collect
+from ..comparisons.report import (CSS, ENGINE_COLOR, _footer, _plt, html_table, length_text,
+                                  markdown_table, rate_text, seconds_text, sig)
+from ..paths import REPO, REPORTS, RESULTS
+from . import analysis
+from .analysis import METRICS, SceneTradeoff
+from .sweep import TRADEOFF_SCENES
+
+STAMP_LEVEL = "ladder rungs"
+
+
+def value_text(x, key: str, unit: str) -> str:
+    if key == "rate":
+        return rate_text(x, unit)
+    if key == "bed_mean_m":
+        return length_text(x)
+    return seconds_text(x)
+
+
+def _pct(x) -> str:
+    x = float(x) if x is not None else math.nan
+    return "–" if not math.isfinite(x) else f"{100 * x:.3g}%"
+
+
+# ------------------------------------------------------------------------------ tables
+def gci_rows(results: list[SceneTradeoff]) -> pd.DataFrame:
+    rows = []
+    for st in results:
+        for engine, lad in st.ladders.items():
+            for key, c in lad.convergence.items():
+                unit = analysis.metric_unit(st.scene, key)
+                hs = ", ".join(sig(h, 3) for h in c.h) if all(math.isfinite(h) for h in c.h) else "–"
+                fs = ", ".join(value_text(v, key, unit) for v in c.f) if all(
+                    math.isfinite(v) for v in c.f) else "–"
+                rows.append({"scene": st.scene.name, "engine": engine, "metric": METRICS[key][0],
+                             "h (fine→coarse)": hs, "values (fine→coarse)": fs,
+                             "r21, r32": f"{c.r21:.3g}, {c.r32:.3g}" if math.isfinite(c.r21) else "–",
+                             "observed p": f"{c.p:.3g}" if c.p is not None else "–",
+                             "verdict": c.verdict,
+                             "extrapolated": value_text(c.extrapolated, key, unit) if c.has_estimate
+                             else "none (not asymptotic)" if c.verdict != "converged" else "–",
+                             "GCI fine": _pct(c.gci_fine) if c.gci_fine is not None else "–",
+                             "why": c.reason})
+    return pd.DataFrame(rows)
+
+
+def rung_rows(st: SceneTradeoff) -> pd.DataFrame:
+    rows = []
+    keys = analysis.scene_metrics(st.scene)
+    for engine, lad in st.ladders.items():
+        refs = {k: analysis.all_references(st.scene, k, engine, st.ladders) for k in keys}
+        for r in lad.results:
+            row = {"engine": engine, "level": r.level_text, "status": r.status,
+                   "size": (f"{r.size:,.0f} cells" if engine == "continuum" else
+                            f"{r.size:,.0f} particles") if math.isfinite(r.size) else "–",
+                   "h": sig(r.h, 3),
+                   "time step": sig(r.record.time_step_s) + " s" if r.record and r.record.time_step_s else "–",
+                   "simulated": seconds_text(r.simulated_s), "CPU": seconds_text(r.cpu_s)}
+            for k in keys:
+                unit = analysis.metric_unit(st.scene, k)
+                v = r.values.get(k, math.nan)
+                row[METRICS[k][0]] = value_text(v, k, unit) if math.isfinite(v) else \
+                    ("–" + (f" ({r.notes[k]})" if k in r.notes else ""))
+                for ref in refs[k]:
+                    row[f"{METRICS[k][0].split(' (')[0]} vs {ref.name}"] = _pct(analysis.relative_error(v, ref))
+            row.update(commit=r.commit, date=r.date)
+            if not r.complete:
+                row["status"] = f"{r.status}: {r.message[:160]}"
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def break_even_rows(st: SceneTradeoff) -> pd.DataFrame:
+    rows = []
+    for b in st.break_even:
+        hi = "∞" if not math.isfinite(b.tolerance_high) else _pct(b.tolerance_high)
+        rows.append({"error tolerance": f"{_pct(b.tolerance_low)} – {hi}",
+                     "cheapest continuum": f"{b.continuum.level_text}: {seconds_text(b.continuum.cpu_s)}"
+                     if b.continuum else "none reaches it",
+                     "cheapest DEM": f"{b.dem.level_text}: {seconds_text(b.dem.cpu_s)}" if b.dem
+                     else "none reaches it",
+                     "cheaper": b.cheaper,
+                     "by": f"x{b.factor:.3g}" if math.isfinite(b.factor) else "only one engine"})
+    return pd.DataFrame(rows)
+
+
+def projection_rows(projs) -> pd.DataFrame:
+    return pd.DataFrame([{
+        "scene": p.scene, "real d": length_text(p.real_diameter_m),
+        "real particles": f"{p.real_particles:.3g}" if math.isfinite(p.real_particles) else "–",
+        "DEM full size (run.json projection)": seconds_text(p.dem_full_cpu_s),
+        "DEM full size (ladder's diameter fit)": seconds_text(p.dem_fit_cpu_s),
+        "continuum measured": seconds_text(p.continuum_cpu_s),
+        "DEM / continuum": (f"x{p.dem_full_cpu_s / p.continuum_cpu_s:.3g}"
+                            if math.isfinite(p.dem_full_cpu_s) and p.continuum_cpu_s > 0 else "–"),
+        "DEM from": p.source, "continuum from": p.continuum_source, "rule": p.dem_rule}
+        for p in projs])
+
+
+def fit_rows(fits) -> pd.DataFrame:
+    return pd.DataFrame([{"scene": f.scene, "engine": f.engine,
+                          "CPU s per simulated s against": f.x_name,
+                          "log-log slope": f"{f.slope:.3g}", "points": f.points,
+                          "range": f"{sig(min(f.xs))} – {sig(max(f.xs))}"} for f in fits])
+
+
+# ----------------------------------------------------------------------------- figures
+def tradeoff_figure(st: SceneTradeoff, stamp: str, out: Path) -> Path | None:
+    pts = [p for p in st.points if math.isfinite(p.error) and p.error > 0 and p.cpu_s > 0]
+    if not pts:
+        return None
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.2, 4.8))
+    for engine in ("continuum", "dem"):
+        mine = [p for p in pts if p.engine == engine]
+        if not mine:
+            continue
+        ref = st.refs.get(engine)
+        ax.loglog([p.cpu_s for p in mine], [100 * p.error for p in mine], "o-",
+                  color=ENGINE_COLOR[engine], label=f"{engine} (vs {ref.name if ref else '–'})")
+        for p in mine:
+            ax.annotate(p.level, (p.cpu_s, 100 * p.error), fontsize=7, xytext=(3, 3),
+                        textcoords="offset points")
+    front = [p for p in st.front if p.error > 0]
+    if front:
+        xs, ys = [], []
+        for p in front:
+            if xs:
+                xs.append(p.cpu_s)
+                ys.append(ys[-1])
+            xs.append(p.cpu_s)
+            ys.append(100 * p.error)
+        ax.loglog(xs, ys, "--", color="0.4", lw=1, label="Pareto front (both engines)")
+    ax.set_xlabel("CPU s of the rung")
+    ax.set_ylabel(f"|error| of {METRICS[st.key][0]}, %")
+    ax.set_title(f"{st.scene.name}: cost against error")
+    ax.legend(fontsize=8)
+    return _save(fig, stamp, out / f"tradeoff_{st.scene.name}.png", bottom=0.05)
+
+
+def convergence_figure(st: SceneTradeoff, stamp: str, out: Path) -> Path | None:
+    plt = _plt()
+    key = st.key
+    unit = analysis.metric_unit(st.scene, key)
+    fig, axes = plt.subplots(1, len(st.ladders), figsize=(4.2 * max(1, len(st.ladders)), 3.8),
+                             squeeze=False)
+    drawn = False
+    for ax, (engine, lad) in zip(axes[0], st.ladders.items()):
+        ok = [r for r in lad.complete if math.isfinite(r.values.get(key, math.nan))]
+        if ok:
+            drawn = True
+            ax.semilogx([r.h for r in ok], [r.values[key] for r in ok], "o-", color=ENGINE_COLOR[engine])
+        c = lad.convergence.get(key)
+        if c is not None and c.has_estimate:
+            ax.axhline(c.extrapolated, color="0.3", ls="--", lw=1, label="Richardson")
+            ax.legend(fontsize=7)
+        for ref in analysis.fixed_references(st.scene, key)[:2]:
+            ax.axhline(ref.value, color="0.6", ls=":", lw=1)
+            ax.annotate(ref.name, (0.02, ref.value), xycoords=("axes fraction", "data"), fontsize=7)
+        ax.set_xlabel("h (" + ("m" if engine == "continuum" or lad.results[0].rung.knob ==
+                               "dem_diameter_scale" else "1/fill") + ")")
+        ax.set_ylabel(f"{METRICS[key][0]}, {unit}")
+        ax.set_title(f"{engine}: {c.verdict if c else '–'}", fontsize=9)
+    if not drawn:
+        plt.close(fig)
+        return None
+    fig.suptitle(f"{st.scene.name}: {METRICS[key][0]} along the ladders", fontsize=10)
+    return _save(fig, stamp, out / f"convergence_{st.scene.name}.png", bottom=0.06)
+
+
+def scaling_figure(fits, stamp: str, out: Path) -> Path | None:
+    if not fits:
+        return None
+    plt = _plt()
+    names = ["cells", "particles", "diameter_m"]
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.9))
+    for ax, name in zip(axes, names):
+        for f in (f for f in fits if f.x_name == name):
+            line = ax.loglog(f.xs, f.ys, "o", label=f"{f.scene}: slope {f.slope:.2f}")[0]
+            lo, hi = min(f.xs), max(f.xs)
+            ax.loglog([lo, hi], [f.at(lo), f.at(hi)], "-", color=line.get_color(), lw=1)
+        ax.set_xlabel({"cells": "cells", "particles": "DEM particles",
+                       "diameter_m": "DEM particle diameter, m"}[name])
+        ax.set_ylabel("CPU s per simulated s")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+    fig.suptitle("cost scaling (log-log, fitted slopes)", fontsize=10)
+    return _save(fig, stamp, out / "tradeoff_scaling.png", bottom=0.06)
+
+
+# ------------------------------------------------------------------------------ text
+def gci_text(results: list[SceneTradeoff]) -> str:
+    """The GCI table for the console: one line per ladder and metric."""
+    lines = []
+    for st in results:
+        for engine, lad in st.ladders.items():
+            for key, c in lad.convergence.items():
+                unit = analysis.metric_unit(st.scene, key)
+                vals = " ".join(value_text(v, key, unit) for v in c.f) if all(
+                    math.isfinite(v) for v in c.f) else "–"
+                lines.append(
+                    f"{st.scene.name:<15} {engine:<9} {METRICS[key][0].split(' (')[0]:<15} "
+                    f"{c.verdict:<15} p = {c.p:.3g}" if c.p is not None else
+                    f"{st.scene.name:<15} {engine:<9} {METRICS[key][0].split(' (')[0]:<15} "
+                    f"{c.verdict:<15} p = –")
+                if c.has_estimate:
+                    lines[-1] += (f", extrapolated {value_text(c.extrapolated, key, unit)}, "
+                                  f"GCI_fine {_pct(c.gci_fine)}")
+                lines[-1] += f"  [fine→coarse: {vals}; r {c.r21:.3g}/{c.r32:.3g}]  {c.reason}"
+    return "\n".join(lines)
+
+
+def break_even_text(results: list[SceneTradeoff]) -> str:
+    out = []
+    for st in results:
+        out.append(analysis.break_even_sentence(st.break_even, st.scene.name))
+        for _, row in break_even_rows(st).iterrows():
+            out.append("    " + " | ".join(f"{k}: {v}" for k, v in row.items()))
+    return "\n".join(out)
+
+
+def write_report(scenes=TRADEOFF_SCENES, root: Path = RESULTS, out: Path = REPORTS,
+                 wall_s: float | None = None) -> tuple[list[Path], list[SceneTradeoff]]:
+    st_ = collect.stamp(STAMP_LEVEL)
+    stamp = str(st_)
+    results, fits, projs = analysis.analyse(list(scenes), root)
+    figs = out / "tradeoff_figures"
+    figs.mkdir(parents=True, exist_ok=True)
+    for old in figs.glob("*.png"):
+        old.unlink()
+    figures: list[tuple[str, Path]] = []
+    for st in results:
+        for title, fn in ((f"{st.scene.name}: CPU against error", tradeoff_figure),
+                          (f"{st.scene.name}: convergence", convergence_figure)):
+            p = fn(st, stamp, figs)
+            if p:
+                figures.append((title, p))
+    p = scaling_figure(fits, stamp, figs)
+    if p:
+        figures.append(("cost scaling", p))
+    gci_table = gci_rows(results)
+    notes = [
+        "Rungs run as ordinary levels (ladder0 = coarsest) built from the scene's [ladder] table "
+        "and its standard level; results in results/<scene>/<engine>/ladder<i>/.",
+        "Convergence: Richardson extrapolation and Roache's GCI on the three finest complete "
+        "rungs (Celik et al. 2008 notation, Fs = 1.25). Only a monotone ladder with a plausible "
+        "observed order (0.5–4) and GCI_32 / (r21^p GCI_21) within 0.1 of 1 is called "
+        "asymptotic and given an extrapolated value; every other verdict prints none.",
+        "Errors are |value − reference| / reference. Reference per scene and engine, best "
+        "first: the figure targets.md gives (IN625 Hall flow, vendor guide, weak source), "
+        "Beverloo (hoppers), the other engine's extrapolated value, else the other engine's "
+        "finest rung (then it carries that rung's own error).",
+        "Break-even: for each error tolerance the cheapest rung of each engine that meets it; "
+        "'cheaper' and the factor compare those two.",
+        "Cost: CPU s of the rung (one core), fill and settling included for DEM; scaling fits "
+        "use CPU s per simulated s.",
+        "vibrated_bed: the ladders run at one point of the frequency sweep (ladder.sweep_value) "
+        "and, for the continuum, one vibration representation (ladder.vibration_model); the "
+        "other frequencies and the sinusoidal-gravity model are not laddered.",
+        "hall_in625: 50 g take about 25 s to drain, far beyond a cheap ladder, so only the "
+        "discharge rate is laddered; the time to empty is reported as not reached.",
+    ]
+    for st in results:
+        for engine, lad in st.ladders.items():
+            notes.append(f"{st.scene.name} {engine}: {lad.h_rule}")
+            if lad.time_step_note:
+                notes.append(f"{st.scene.name} {engine}: {lad.time_step_note}")
+    scenes_md, scenes_html = [], []
+    for st in results:
+        ref_lines = [f"{e}: {r.name} = {value_text(r.value, st.key, r.unit)} ({r.detail})"
+                     for e, r in st.refs.items() if r is not None]
+        rr, be = rung_rows(st), break_even_rows(st)
+        sentence = analysis.break_even_sentence(st.break_even, st.scene.name)
+        scenes_md += [f"## {st.scene.name}", "", f"_{stamp}_", "",
+                      f"**Recommendation.** {st.recommendation}", "", f"**Break-even.** {sentence}", "",
+                      "References for the error: " + "; ".join(ref_lines) if ref_lines else
+                      "No reference available.", "", "### Rungs", "", markdown_table(rr) if len(rr) else
+                      "no rungs", "", "### Break-even", "", markdown_table(be) if len(be) else
+                      "no rung with both a cost and an error", ""]
+        scenes_html += [f"<h2>{html.escape(st.scene.name)}</h2>",
+                        f"<p class='stamp'>{html.escape(stamp)}</p>",
+                        f"<p><b>Recommendation.</b> {html.escape(st.recommendation)}</p>",
+                        f"<p><b>Break-even.</b> {html.escape(sentence)}</p>",
+                        "<p>References for the error: " + html.escape("; ".join(ref_lines) or "none") + "</p>",
+                        html_table(rr, f"rungs of {st.scene.name}; {stamp}") if len(rr) else "",
+                        html_table(be, f"break-even of {st.scene.name}; {stamp}") if len(be) else ""]
+    pr, fr = projection_rows(projs), fit_rows(fits)
+    timing = f" Ladders run in {wall_s / 60:.1f} min wall." if wall_s else ""
+    md = [f"# powderbench: cost against accuracy", "", f"_{stamp}_", "",
+          f"Scenes: {', '.join(s.scene.name for s in results)}.{timing}", "",
+          "## Grid convergence (every ladder)", "", f"_{stamp}_", "",
+          markdown_table(gci_table) if len(gci_table) else "no ladders", ""] + scenes_md + [
+          "## Cost scaling", "", f"_{stamp}_", "", markdown_table(fr) if len(fr) else "no fits", "",
+          "## DEM at the real particle size against the continuum", "", f"_{stamp}_", "",
+          markdown_table(pr) if len(pr) else "no runs", "", "## Figures", ""]
+    for title, p in figures:
+        md += [f"### {title}", "", f"![{title}](tradeoff_figures/{p.name})", ""]
+    md += ["## How the numbers are made", ""] + [f"- {n}" for n in notes] + [
+        "", "Regenerate: `make tradeoff` (runs missing rungs) or `powderbench tradeoff --report-only`."]
+    md_path = out / "tradeoff.md"
+    md_path.write_text("\n".join(md) + "\n")
+    h = [f"<!doctype html><html><head><meta charset='utf-8'><title>powderbench trade-off</title>"
+         f"<style>{CSS}</style></head><body><h1>powderbench: cost against accuracy</h1>",
+         f"<p class='stamp'>{html.escape(stamp)}</p>",
+         f"<p>{html.escape(', '.join(s.scene.name for s in results) + '.' + timing)}</p>",
+         "<h2>Grid convergence (every ladder)</h2>",
+         html_table(gci_table, stamp) if len(gci_table) else "<p>no ladders</p>",
+         "<h2>Figures</h2><div class='figs'>"]
+    h += [f"<figure><img src='tradeoff_figures/{p.name}' alt='{html.escape(t)}'><figcaption>"
+          f"{html.escape(t)}</figcaption></figure>" for t, p in figures]
+    h.append("</div>")
+    h += scenes_html
+    h += ["<h2>Cost scaling</h2>", html_table(fr, stamp) if len(fr) else "<p>no fits</p>",
+          "<h2>DEM at the real particle size against the continuum</h2>",
+          html_table(pr, stamp) if len(pr) else "<p>no runs</p>",
+          "<h2>How the numbers are made</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes)
+          + "</ul></body></html>"]
+    html_path = out / "tradeoff.html"
+    html_path.write_text("\n".join(h) + "\n")
+    return [html_path, md_path], results
+
+
+def main(scenes=TRADEOFF_SCENES, wall_s: float | None = None) -> int:
+    paths, results = write_report(scenes, wall_s=wall_s)
+    print("\nGCI and observed orders (three finest rungs of every ladder):")
+    print(gci_text(results))
+    print("\nBreak-even (error tolerance -> cheapest rung of each engine):")
+    print(break_even_text(results))
+    print("\nRecommendations:")
+    for st in results:
+        print("  " + st.recommendation)
+    for p in paths:
+        print(f"wrote {p.relative_to(REPO)}")
+    return 0

@@ -1,0 +1,123 @@
+"""The fast part of the stability matrix (issue 7) and the logic that judges it.
+
+The fast cases (refusals, which cost nothing, and a few smoke runs of seconds) run
+through the engines for real; `make stress` runs every case. The unit tests below prove
+that a wrong outcome, a missing message fragment or a bound out of range is caught:
+the matrix can fail."""
+import math
+
+import pytest
+
+from powderbench.runs.record import RunRecord
+from powderbench.stress import matrix, runner, table
+from powderbench.stress.matrix import Case, Expect
+
+
+# ------------------------------------------------------------------ matching logic
+@pytest.mark.parametrize("expect, observed, message, warnings, met", [
+    (Expect("completes"), "completes", "", [], True),
+    (Expect("completes"), "stops", "NaN or Inf in alpha.particles", [], False),
+    (Expect("completes"), "out of bounds", "", [], False),
+    (Expect("completes"), "crashed", "ZeroDivisionError", [], False),
+    (Expect("refused", "zero gravity"), "refused", "operations.gravity_m_s2: zero gravity", [], True),
+    (Expect("refused", "zero gravity"), "refused", "levels.smoke: required level is missing", [], False),
+    (Expect("refused", "zero gravity"), "completes", "", ["zero gravity"], False),
+    (Expect("warns", "Jamming is expected"), "completes", "", ["... jamming is expected ..."], True),
+    (Expect("warns", "jamming is expected"), "completes", "", ["flow may arch"], False),
+    (Expect("warns", "jamming is expected"), "stops", "jamming is expected", [], False),
+    (Expect("stops", "watchdog"), "stops", "watchdog: no new time step for 300 s", [], True),
+    (Expect("stops", "watchdog"), "stops", "FOAM FATAL ERROR", [], False),
+    (Expect("stops", "watchdog"), "completes", "", [], False),
+])
+def test_expectation_matching_catches_a_wrong_outcome(expect, observed, message, warnings, met):
+    ok, why = runner.matches(expect, observed, message, warnings)
+    assert ok is met, why
+
+
+def test_an_expectation_needs_a_known_outcome_and_a_fragment():
+    with pytest.raises(ValueError, match="allowed"):
+        Expect("passes")
+    with pytest.raises(ValueError, match="fragment"):
+        Expect("refused")
+
+
+def _continuum_record(**bounds) -> RunRecord:
+    b = {"alpha_min": 0.0, "alpha_max": 0.62, "theta_min": 1e-9, "theta_max": 1.0,
+         "nan_seen": False}
+    b.update(bounds)
+    return RunRecord(scene="s", scene_hash="h", engine="continuum", engine_version="v",
+                     level="smoke", code_hash="c", status="complete",
+                     mass_balance_error=bounds.pop("mass", 1e-6), extra={"bounds": b})
+
+
+@pytest.mark.parametrize("change, ok", [
+    ({}, True),
+    ({"alpha_max": 0.6299}, True),
+    ({"alpha_max": 0.6301}, False),          # alphaMax + 0.01 = 0.63
+    ({"alpha_min": -1e-6}, False),
+    ({"theta_min": -1e-12}, False),
+    ({"nan_seen": True}, False),
+    ({"theta_min": math.nan}, False),
+])
+def test_continuum_bounds_are_issue_7s(change, ok):
+    assert runner.check_bounds(_continuum_record(**change), 0.62)[0] is ok
+
+
+def test_continuum_mass_balance_and_dem_particle_balance_are_checked():
+    rec = _continuum_record()
+    rec.mass_balance_error = 2e-3
+    ok, text = runner.check_bounds(rec, 0.62)
+    assert not ok and "mass balance" in text
+    dem = RunRecord(scene="s", scene_hash="h", engine="dem", engine_version="v", level="smoke",
+                    code_hash="c", status="complete",
+                    extra={"particle_balance": {"max_abs_error_particles": 1}})
+    assert not runner.check_bounds(dem, 0.62)[0]
+    dem.extra["particle_balance"]["max_abs_error_particles"] = 0
+    assert runner.check_bounds(dem, 0.62)[0]
+
+
+def test_a_complete_run_out_of_bounds_is_observed_as_such():
+    rec = _continuum_record(alpha_max=0.7)
+    obs = runner._from_records({"case": "x", "engine": "continuum", "scene": "s", "what": "",
+                                "expected": "completes"}, [rec], 0.62)
+    assert obs.observed == "out of bounds"
+
+
+def test_knobs_are_set_for_the_case_and_restored():
+    import powderbench.stress.runner as mod
+    before = mod.ALPHA_SLACK
+    with runner.knobs({"powderbench.stress.runner.ALPHA_SLACK": 0.5}):
+        assert mod.ALPHA_SLACK == 0.5
+    assert mod.ALPHA_SLACK == before
+    with pytest.raises(AttributeError, match="no NO_SUCH_SETTING"):
+        with runner.knobs({"powderbench.stress.runner.NO_SUCH_SETTING": 1}):
+            pass
+
+
+def test_the_matrix_covers_issue_7_and_selects_by_id():
+    ids = {c.id for c in matrix.CASES}
+    assert len(ids) == len(matrix.CASES)
+    assert {c.engine for c in matrix.CASES} == {"continuum", "dem"}
+    assert all(c.expect.outcome in matrix.OUTCOMES for c in matrix.CASES)
+    assert [c.id for c in matrix.select(["d_zero_gravity"])] == ["d_zero_gravity"]
+    with pytest.raises(KeyError, match="allowed"):
+        matrix.select(["no_such_case"])
+    assert all(c.fast for c in matrix.select(fast=True))
+
+
+def test_a_case_that_misses_is_reported_as_missed(tmp_path):
+    # a refusal case with a deliberately wrong expectation: the runner must say NO
+    case = Case("t_wrong", "dem", "conical_hopper", "zero gravity, wrongly expected to run",
+                Expect("completes"), ("operations.gravity_m_s2=[0.0, 0.0, 0.0]",))
+    obs = runner.run_case(case, root=tmp_path)
+    assert obs.observed == "refused" and not obs.met
+    frame = table.write([obs], out=tmp_path)
+    assert frame.loc[0, "met"] == "NO"
+    assert "t_wrong" in (tmp_path / "stability.md").read_text()
+
+
+# ------------------------------------------------------------------ the fast part
+@pytest.mark.parametrize("case", matrix.select(fast=True), ids=lambda c: c.id)
+def test_fast_case_meets_its_expectation(case):
+    obs = runner.run_case(case)
+    assert obs.met, f"{case.id}: {obs.why}; message: {obs.message[:800]}; warnings: {obs.warnings}"
