@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import hashlib
 import math
+import os
 import re
+import signal
 import shutil
 import subprocess
 import sys
@@ -218,18 +220,26 @@ def run_solver(case: Path, spec: CaseSpec, np_ranks: int, label: str) -> tuple[i
                 last_t, last_change = float(times[-1]), time.monotonic()
                 progress.update(last_t, steps, start_t)
             elif time.monotonic() - last_change > WATCHDOG_S:
-                proc.kill()
-                proc.wait()
+                _kill_group(proc)
                 progress.close()
                 return -9, log_path.read_text(errors="replace") + \
                     f"\nwatchdog: no new time step for {WATCHDOG_S:.0f} s at t = {last_t} s", steps
     except KeyboardInterrupt:
-        proc.terminate()
-        proc.wait()
+        _kill_group(proc, signal.SIGTERM)
         progress.close()
         raise
     progress.close()
     return proc.returncode, log_path.read_text(errors="replace"), steps
+
+
+def _kill_group(proc: subprocess.Popen, sig: int = signal.SIGKILL) -> None:
+    """Signal the solver's whole session (mpirun and its ranks, started with
+    start_new_session) and wait for it: killing mpirun alone can leave ranks running."""
+    try:
+        os.killpg(proc.pid, sig)
+    except ProcessLookupError:
+        pass
+    proc.wait()
 
 
 def run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int = 1,
