@@ -116,11 +116,16 @@ def test_interrupted_run_is_recorded_and_resumes(tmp_path):
     """Ctrl-C mid-run: run.json says interrupted; the next call resumes from the latest
     written time (not from 0) and completes."""
     scene = "slot_hopper"
-    out = run_dir(scene, "continuum", "smoke")
+    # 4 times the smoke time (a --set variant, its own directory): after the first write
+    # the solver still has ~2000 steps to go, so the interrupt cannot lose a race against
+    # the end of the run on a loaded machine (it did once at the smoke time itself)
+    end_time = 4 * load_scene(scene).levels["smoke"].simulated_time_s
+    longer = ["--set", f"levels.smoke.simulated_time_s={end_time:g}"]
+    out = run_dir(scene, "continuum", "smoke", f"simulated_time_s_{end_time:g}")
     shutil.rmtree(out, ignore_errors=True)  # so the old log cannot be mistaken for progress
-    proc = subprocess.Popen([*PB, "run", scene, "--engine", "continuum", "--level", "smoke", "--force"],
+    proc = subprocess.Popen([*PB, "run", scene, "--engine", "continuum", "--level", "smoke",
+                             "--force", *longer],
                             cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    end_time = load_scene(scene).levels["smoke"].simulated_time_s
     first_write = end_time / 4  # case.py: writeInterval = endTime / 4
     log = out / "case" / "log.twoPhaseEulerFoam"
     deadline = time.monotonic() + 120
@@ -129,12 +134,13 @@ def test_interrupted_run_is_recorded_and_resumes(tmp_path):
         if times and float(times[-1]) > 1.2 * first_write:
             break
         time.sleep(0.2)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
     proc.send_signal(signal.SIGINT)
     proc.communicate(timeout=60)
     rec = json.loads((out / "run.json").read_text())
     assert rec["status"] == "interrupted"
     assert rec["simulated_s"] < end_time
-    proc2 = run_cli("run", scene, "--engine", "continuum", "--level", "smoke")
+    proc2 = run_cli("run", scene, "--engine", "continuum", "--level", "smoke", *longer)
     assert proc2.returncode == 0, proc2.stdout + proc2.stderr[-2000:]
     rec2 = json.loads((out / "run.json").read_text())
     assert rec2["status"] == "complete"
