@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import re
+import signal
 import sys
 
 from .scenes import Problem, SceneError, load_scene, select_models, shipped_scenes
@@ -361,8 +362,22 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def _interruptible() -> None:
+    """Ctrl-C (SIGINT) and `kill` (SIGTERM) both stop a run as 'interrupted', resumable.
+    SIGINT is restored explicitly: a shell starts background jobs (`cmd &`, scripts run
+    from one) with SIGINT ignored, and Python then never raises KeyboardInterrupt, so a
+    `kill -INT` did nothing and the run went on to complete."""
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, _interrupt)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    _interruptible()
     return args.func(args)
 
 

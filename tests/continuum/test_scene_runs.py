@@ -147,3 +147,4 @@ def test_interrupted_run_is_recorded_and_resumes(tmp_path):
     log = (out / "case/log.twoPhaseEulerFoam").read_text()
     starts = [line for line in log.splitlines() if line.startswith("Create mesh for time")]
     assert len(starts) == 2 and starts[-1] != "Create mesh for time = 0", starts
+    shutil.rmtree(out)  # a --set variant: not one of the scene's own results (report tests)
