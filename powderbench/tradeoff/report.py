@@ -23,6 +23,15 @@ from .sweep import TRADEOFF_SCENES
 STAMP_LEVEL = "ladder rungs"
 
 
+def _save(fig, stamp: str, path: Path, bottom: float) -> Path:
+    """Lay out above the stamp footer, write the PNG and free the figure."""
+    fig.tight_layout(rect=(0, bottom, 1, 1))
+    _footer(fig, stamp)
+    fig.savefig(path)
+    _plt().close(fig)
+    return path
+
+
 def value_text(x, key: str, unit: str) -> str:
     if key == "rate":
         return rate_text(x, unit)
