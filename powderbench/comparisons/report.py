@@ -410,6 +410,22 @@ def markdown_table(frame: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+def html_page_start(title: str, heading: str, stamp: str, lead: str) -> list[str]:
+    """The opening lines of a report page: head with the CSS, heading, stamp, lead line."""
+    return [f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}"
+            f"</title><style>{CSS}</style></head><body>",
+            f"<h1>{html.escape(heading)}</h1>",
+            f"<p class='stamp'>{html.escape(stamp)}</p>",
+            f"<p>{html.escape(lead)}</p>"]
+
+
+def html_gallery(figures, folder: str) -> str:
+    """The Figures section: (title, PNG path) pairs, images under `folder`/."""
+    items = "".join(f"<figure><img src='{folder}/{p.name}' alt='{html.escape(t)}'><figcaption>"
+                    f"{html.escape(t)}</figcaption></figure>" for t, p in figures)
+    return f"<h2>Figures</h2><div class='figs'>{items}</div>"
+
+
 def html_table(frame: pd.DataFrame, caption: str) -> str:
     out = [f"<table><caption>{html.escape(caption)}</caption><thead><tr>"]
     out += [f"<th>{html.escape(str(c))}</th>" for c in frame.columns]
@@ -562,20 +578,15 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
     md_path = out / "report.md"
     md_path.write_text("\n".join(md) + "\n")
 
-    h = [f"<!doctype html><html><head><meta charset='utf-8'><title>powderbench {level}</title>"
-         f"<style>{CSS}</style></head><body>",
-         f"<h1>powderbench comparison — level {html.escape(level)}</h1>",
-         f"<p class='stamp'>{html.escape(str(st))}</p>",
-         f"<p>Runs: {html.escape(status_line)}. {html.escape(timing)}</p>"]
+    h = html_page_start(f"powderbench {level}", f"powderbench comparison — level {level}",
+                        str(st), f"Runs: {status_line}. {timing}")
     if not bad.empty:
         h.append("<h2>Not complete</h2><ul>")
         h += [f"<li class='fail'><b>{html.escape(f'{r.scene} {r.engine} {r.variant}'.strip())}: "
               f"{html.escape(r.status)}</b> — {html.escape(str(r.message))}</li>" for _, r in bad.iterrows()]
         h.append("</ul>")
-    h.append("<h2>Figures</h2><div class='figs'>")
-    h += [f"<figure><img src='figures/{p.name}' alt='{html.escape(t)}'><figcaption>{html.escape(t)}"
-          f"</figcaption></figure>" for t, p in figures]
-    h.append("</div><h2>Summary</h2>")
+    h.append(html_gallery(figures, "figures"))
+    h.append("<h2>Summary</h2>")
     h.append(html_table(table, f"{st}; every column in SI in summary.csv"))
     h.append("<h2>Cost, DEM against continuum</h2>")
     h.append(html_table(costs, str(st)))

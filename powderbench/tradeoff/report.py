@@ -13,7 +13,8 @@ from pathlib import Path
 import pandas as pd
 
 from ..comparisons import collect
-from ..comparisons.report import (CSS, ENGINE_COLOR, _footer, _plt, html_table, length_text,
+from ..comparisons.report import (ENGINE_COLOR, _footer, _plt, html_gallery,
+                                  html_page_start, html_table, length_text,
                                   markdown_table, rate_text, seconds_text, sig)
 from ..paths import REPO, REPORTS, RESULTS
 from . import analysis
@@ -322,16 +323,11 @@ def write_report(scenes=TRADEOFF_SCENES, root: Path = RESULTS, out: Path = REPOR
         "", "Regenerate: `make tradeoff` (runs missing rungs) or `powderbench tradeoff --report-only`."]
     md_path = out / "tradeoff.md"
     md_path.write_text("\n".join(md) + "\n")
-    h = [f"<!doctype html><html><head><meta charset='utf-8'><title>powderbench trade-off</title>"
-         f"<style>{CSS}</style></head><body><h1>powderbench: cost against accuracy</h1>",
-         f"<p class='stamp'>{html.escape(stamp)}</p>",
-         f"<p>{html.escape(', '.join(s.scene.name for s in results) + '.' + timing)}</p>",
-         "<h2>Grid convergence (every ladder)</h2>",
-         html_table(gci_table, stamp) if len(gci_table) else "<p>no ladders</p>",
-         "<h2>Figures</h2><div class='figs'>"]
-    h += [f"<figure><img src='tradeoff_figures/{p.name}' alt='{html.escape(t)}'><figcaption>"
-          f"{html.escape(t)}</figcaption></figure>" for t, p in figures]
-    h.append("</div>")
+    h = html_page_start("powderbench trade-off", "powderbench: cost against accuracy", stamp,
+                        ", ".join(s.scene.name for s in results) + "." + timing)
+    h += ["<h2>Grid convergence (every ladder)</h2>",
+          html_table(gci_table, stamp) if len(gci_table) else "<p>no ladders</p>",
+          html_gallery(figures, "tradeoff_figures")]
     h += scenes_html
     h += ["<h2>Cost scaling</h2>", html_table(fr, stamp) if len(fr) else "<p>no fits</p>",
           "<h2>DEM at the real particle size against the continuum</h2>",
