@@ -133,13 +133,6 @@ def select_models(scene: Scene) -> ModelSelection:
                    "Johnson-Jackson dissipation with rho_p (dissipation consistent)",
                    shaking if "wall_heat_flux" in v.models else
                    "scene asks only for the sinusoidal-gravity representation"))
-        add(Choice("theta_pressure_gradient", "continuum", "wall_heat_flux" in v.models,
-                   "particle momentum gets -P grad(Theta) (Lun P), the part of grad p_s that "
-                   "v1912 twoPhaseEulerFoam leaves out (project solver, granularPressureGradient)",
-                   "a heated (vibrating) wall pushes a packed bed only through grad(Theta); "
-                   "off without one: in the hoppers it drove the near-empty cells above the "
-                   "fill to the Theta cap" if "wall_heat_flux" in v.models else
-                   "no heat-flux wall in this case"))
         add(Choice(f"sinusoidal_gravity:{wall}", "continuum", "sinusoidal_gravity" in v.models,
                    "g(1 - a w^2 sin(w t)) body force on both phases, Eq 31",
                    shaking + "; run as the paper's comparison model" if "sinusoidal_gravity" in
@@ -147,12 +140,16 @@ def select_models(scene: Scene) -> ModelSelection:
         add(Choice(f"vibrating_wall:{wall}", "dem", True,
                    f"fix move/mesh wiggle on '{wall}' at the scene's amplitude and frequency",
                    shaking))
-    if not any(c.name == "theta_pressure_gradient" for c in sel.choices):
-        add(Choice("theta_pressure_gradient", "continuum", False,
-                   "stock v1912 particle-pressure force (dp_s/dalpha) grad(alpha) only",
-                   "no vibrating wall: the -P grad(Theta) term is only needed to let a heated "
-                   "wall push a packed bed, and in the hoppers it drove the near-empty cells "
-                   "above the fill to the Theta cap (100 m2/s2)"))
+    # One choice per case, from whether any wall runs the heat-flux condition
+    heated = any("wall_heat_flux" in v.models for v in vibrating.values())
+    add(Choice("theta_pressure_gradient", "continuum", heated,
+               "particle momentum gets -P grad(Theta) (Lun P), the part of grad p_s that v1912 "
+               "twoPhaseEulerFoam leaves out (project solver, granularPressureGradient)"
+               if heated else "stock v1912 particle-pressure force (dp_s/dalpha) grad(alpha) only",
+               "a heated (vibrating) wall pushes a packed bed only through grad(Theta)" if heated
+               else "no heat-flux wall: the -P grad(Theta) term is only needed to let a heated "
+                    "wall push a packed bed, and in the hoppers it drove the near-empty cells "
+                    "above the fill to the Theta cap (100 m2/s2)"))
     unknown_walls = sorted(set(vibrating) - set(scene.geometry.walls))
     if unknown_walls:  # validation refuses these; kept so explain never drops one silently
         sel.warnings.append(f"vibration on walls the geometry lacks: {unknown_walls}")
