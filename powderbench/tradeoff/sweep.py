@@ -113,7 +113,9 @@ def run_tasks(tasks: list[Task], jobs: int = 1, force: bool = False, np_ranks: i
     (same process group): their runners record 'interrupted', and the next call resumes."""
     LOGS.mkdir(parents=True, exist_ok=True)
     lock = threading.Lock()
-    queue = list(tasks)
+    # finest rungs first: they cost the most (the continuum's finest ~10x its coarsest),
+    # and starting the long ones first keeps all `jobs` slots busy to the end
+    queue = sorted(tasks, key=lambda t: -t.rung.index)
     done = [0]
     t0 = time.monotonic()
 
