@@ -126,7 +126,8 @@ def read_rung(rung: Rung, root=RESULTS) -> RungResult:
                        f"{out.record.scene_hash}, this rung {scene_hash(rung.scene)}): rerun "
                        f"`powderbench sweep {rung.scene_name} --engine {rung.engine}`")
         return out
-    prov = read_provenance(rung.scene_name, rung.engine).get(rung.level_name, {})
+    # ladder.json lies next to the rung folders, below the same root as the run.json
+    prov = read_provenance(rung.scene_name, rung.engine, directory.parents[2]).get(rung.level_name, {})
     out.commit, out.date = prov.get("commit", "unknown"), prov.get("date", "")
     if not out.complete:
         return out
@@ -371,32 +372,48 @@ def break_even(points: list[Point]) -> list[BreakEven]:
     return out
 
 
+def _bands(rows: list[BreakEven]) -> list[tuple[float, float, str, list[float], bool]]:
+    """Consecutive tolerance intervals with the same cheaper engine merged:
+    (low, high, cheaper, finite cost factors, only-one-engine-reaches-part-of-it)."""
+    bands: list[list] = []
+    for r in rows:
+        finite = [r.factor] if math.isfinite(r.factor) else []
+        alone = r.cheaper != "neither" and not math.isfinite(r.factor)
+        if bands and bands[-1][2] == r.cheaper:
+            bands[-1][1] = r.tolerance_high
+            bands[-1][3] += finite
+            bands[-1][4] = bands[-1][4] or alone
+        else:
+            bands.append([r.tolerance_low, r.tolerance_high, r.cheaper, finite, alone])
+    return [tuple(b) for b in bands]
+
+
 def break_even_sentence(rows: list[BreakEven], scene: str) -> str:
-    """'continuum is cheaper for any error tolerance above X (by xF); below it ...'."""
+    """Who is cheaper at each error tolerance, from loose to tight, and the tolerances at
+    which that changes (the break-even points); from break_even()'s intervals."""
     if not rows:
         return f"{scene}: no rung with a cost and an error: no break-even"
-    cont = [r for r in rows if r.cheaper == "continuum"]
-    dem = [r for r in rows if r.cheaper == "dem"]
+    bands = _bands(rows)
     parts = []
-    if cont:
-        low = min(r.tolerance_low for r in cont)
-        f = [r.factor for r in cont if math.isfinite(r.factor)]
-        parts.append(f"continuum is cheaper for error tolerances from {100 * low:.3g}%"
-                     + (f" (by x{min(f):.3g} to x{max(f):.3g} where both reach it)" if f else
-                        " (DEM does not reach them)" if all(r.dem is None for r in cont) else ""))
-    if dem:
-        low = min(r.tolerance_low for r in dem)
-        f = [r.factor for r in dem if math.isfinite(r.factor)]
-        parts.append(f"DEM is cheaper for tolerances from {100 * low:.3g}%"
-                     + (f" (by x{min(f):.3g} to x{max(f):.3g} where both reach it)" if f else
-                        " (only DEM reaches the lowest)" if any(r.continuum is None for r in dem)
-                        else ""))
-    crossing = [r for r in rows if r.cheaper == "continuum"]
+    for low, high, cheaper, factors, alone in reversed(bands):
+        where = (f"at error tolerances above {100 * low:.3g}%" if not math.isfinite(high) else
+                 f"from {100 * low:.3g}% to {100 * high:.3g}%")
+        name = "DEM" if cheaper == "dem" else cheaper
+        if factors:
+            f = (f"x{min(factors):.3g}" if min(factors) == max(factors) else
+                 f"x{min(factors):.3g} to x{max(factors):.3g}")
+            what = f"{name} is cheaper (by {f} where both reach it" + (
+                "; in part only it reaches" if alone else "") + ")"
+        else:
+            what = f"only {name} reaches it"
+        parts.append(f"{where} {what}")
+    flips = [b[0] for a, b in zip(bands, bands[1:])
+             if {a[2], b[2]} == {"continuum", "dem"}]
     head = f"{scene}: " + "; ".join(parts)
-    if crossing and dem:
-        t = min(r.tolerance_low for r in crossing)
-        head += f". Break-even: below an error of {100 * t:.3g}% the continuum is no longer the cheaper"
-    return head
+    head += (". Break-even at " + ", ".join(f"{100 * t:.3g}%" for t in sorted(flips, reverse=True))
+             + " error: there the cheaper engine changes" if flips else
+             ". No break-even: the cheaper engine is the same at every tolerance either reaches")
+    return head + f"; no rung is better than {100 * rows[0].tolerance_low:.3g}%"
 
 
 def points_of(ladders: dict, scene: Scene, key: str) -> tuple[list[Point], dict]:
@@ -500,24 +517,27 @@ class Projection:
     real_particles: float
 
 
-def _standard(scene: str, engine: str) -> RunRecord | None:
+def _standard(scene: str, engine: str, root=RESULTS) -> RunRecord | None:
+    directory = run_dir(scene, engine, "standard") if root is RESULTS else \
+        root / scene / engine / "standard"
     try:
-        rec = RunRecord.read(run_dir(scene, engine, "standard"))
+        rec = RunRecord.read(directory)
     except (OSError, ValueError, TypeError):
         return None
     return rec if rec.complete else None
 
 
-def _finest_record(scene_name: str, engine: str, ladder):
+def _finest_record(scene_name: str, engine: str, ladder, root=RESULTS):
     """(record, where it came from) of an engine's finest finished rung, else its standard run."""
     if ladder and ladder.complete:
         fin = ladder.complete[-1]
         return fin.record, f"{engine} {fin.level_text}, commit {fin.commit}, {fin.date}"
-    rec = _standard(scene_name, engine)
+    rec = _standard(scene_name, engine, root)
     return rec, (f"{engine} standard (no ladder run)" if rec else "")
 
 
-def projections(all_ladders: dict, fits: list[Fit], scenes=("hall_in625", "wavy_duct")) -> list[Projection]:
+def projections(all_ladders: dict, fits: list[Fit], scenes=("hall_in625", "wavy_duct"),
+                root=RESULTS) -> list[Projection]:
     """The DEM cost at the real AM particle size of the Hall funnel and the duct, against
     the continuum's measured cost (CPU s per simulated s x operations.run_time_s) for the
     same scene: from the finest complete DEM rung (else the standard run)."""
@@ -529,8 +549,8 @@ def projections(all_ladders: dict, fits: list[Fit], scenes=("hall_in625", "wavy_
         except Exception:  # noqa: BLE001 - a broken scene file is reported elsewhere
             continue
         ladders = all_ladders.get(name, {})
-        dem_rec, dem_src = _finest_record(name, "dem", ladders.get("dem"))
-        c_rec, c_src = _finest_record(name, "continuum", ladders.get("continuum"))
+        dem_rec, dem_src = _finest_record(name, "dem", ladders.get("dem"), root)
+        c_rec, c_src = _finest_record(name, "continuum", ladders.get("continuum"), root)
         if dem_rec is None and c_rec is None:
             continue
         proj = (dem_rec.extra.get("full_size_projection") or {}) if dem_rec else {}
@@ -583,4 +603,4 @@ def analyse(scene_names, root=RESULTS) -> tuple[list[SceneTradeoff], list[Fit], 
         out.append(SceneTradeoff(scene, ladders, key, pts, refs, pareto_front(pts), rows,
                                  recommendation(scene, key, pts, refs)))
     fits = cost_fits(all_ladders)
-    return out, fits, projections(all_ladders, fits)
+    return out, fits, projections(all_ladders, fits, root=root)

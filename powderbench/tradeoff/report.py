@@ -62,7 +62,7 @@ def gci_rows(results: list[SceneTradeoff]) -> pd.DataFrame:
                              "observed p": f"{c.p:.3g}" if c.p is not None else "–",
                              "verdict": c.verdict,
                              "extrapolated": value_text(c.extrapolated, key, unit) if c.has_estimate
-                             else "none (not asymptotic)" if c.verdict != "converged" else "–",
+                             else f"none ({c.verdict})" if c.verdict != "converged" else "–",
                              "GCI fine": _pct(c.gci_fine) if c.gci_fine is not None else "–",
                              "why": c.reason})
     return pd.DataFrame(rows)
@@ -91,7 +91,8 @@ def rung_rows(st: SceneTradeoff) -> pd.DataFrame:
             if not r.complete:
                 row["status"] = f"{r.status}: {r.message[:160]}"
             rows.append(row)
-    return pd.DataFrame(rows)
+    # each engine compares with its own references, so a column one engine lacks is "–"
+    return pd.DataFrame(rows).fillna("–")
 
 
 def break_even_rows(st: SceneTradeoff) -> pd.DataFrame:

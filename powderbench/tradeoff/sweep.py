@@ -49,13 +49,13 @@ class Task:
         return LOGS / f"{r.scene_name}_{r.engine}_{r.level_name}.log"
 
 
-def provenance_path(scene: str, engine: str) -> Path:
-    return RESULTS / scene / engine / "ladder.json"
+def provenance_path(scene: str, engine: str, root: Path = RESULTS) -> Path:
+    return root / scene / engine / "ladder.json"
 
 
-def read_provenance(scene: str, engine: str) -> dict:
+def read_provenance(scene: str, engine: str, root: Path = RESULTS) -> dict:
     try:
-        return json.loads(provenance_path(scene, engine).read_text())
+        return json.loads(provenance_path(scene, engine, root).read_text())
     except (OSError, ValueError):
         return {}
 
