@@ -378,7 +378,14 @@ def _interruptible() -> None:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     _interruptible()
-    return args.func(args)
+    try:
+        return args.func(args)
+    except KeyboardInterrupt as why:
+        # commands without their own handler (calibrate-c0, sweep, ...): the runners have
+        # already recorded the run in progress as 'interrupted'; say so instead of a traceback
+        print(f"interrupted ({why or 'Ctrl-C'}): finished runs are kept and the interrupted "
+              f"one resumes when the same command is run again", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

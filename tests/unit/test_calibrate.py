@@ -38,3 +38,27 @@ def test_failed_trial_stops_the_search():
     best, trials = bisect_c0(flaky, rate_law(7.5), 0.5, 50.0, max_runs=10, rel_tol=1e-6)
     assert trials[-1].status == "no rate" and len(trials) == 3
     assert not math.isnan(best)
+
+
+def test_interrupted_calibration_says_so_without_a_traceback(monkeypatch, capsys):
+    """Ctrl-C / SIGTERM during calibrate-c0 (a chain of ~4 min runs) exits 130 with one
+    line saying the finished trials are kept and the interrupted one resumes: the runner
+    has recorded it 'interrupted' (session 3 saw a bare KeyboardInterrupt traceback)."""
+    import signal
+
+    import powderbench.continuum.calibrate as cal
+    from powderbench import cli
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt("signal 15")
+
+    monkeypatch.setattr(cal, "calibrate", interrupted)
+    old = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
+    try:
+        rc = cli.main(["calibrate-c0", "hall_alsi10mg", "--time-to-empty", "25"])
+    finally:
+        signal.signal(signal.SIGINT, old[0])
+        signal.signal(signal.SIGTERM, old[1])
+    assert rc == 130
+    err = capsys.readouterr().err
+    assert "interrupted (signal 15)" in err and "resumes" in err
