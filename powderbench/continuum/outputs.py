@@ -6,6 +6,7 @@ layer reads the timeseries.csv made from them, never these files.
 from __future__ import annotations
 
 import math
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,22 +18,59 @@ from ..runs.measures import bed_height_m
 MAX_TIMESERIES_ROWS = 400
 
 
+def _segments(root: Path) -> list[Path]:
+    """postProcessing/<function>/<start time>/ folders, one per (re)start, in time order."""
+    if not root.exists():
+        return []
+    return sorted((p for p in root.iterdir() if p.is_dir() and _is_number(p.name)),
+                  key=lambda p: float(p.name))
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
 def read_table(case: Path, function: str, file: str) -> pd.DataFrame:
-    """All restarts' tables of one function object, in time order, later runs winning."""
+    """All restarts' tables of one function object, in time order, later runs winning: a
+    segment's rows at or after the next segment's start are dropped (a run killed after
+    its last written time had computed past the time its restart begins from)."""
     frames = []
-    root = case / "postProcessing" / function
-    for start in sorted(root.glob("*"), key=lambda p: float(p.name)) if root.exists() else []:
+    segments = _segments(case / "postProcessing" / function)
+    for i, start in enumerate(segments):
         path = start / file
         if not path.exists():
             continue
         rows = [line.replace("(", " ").replace(")", " ").split()
                 for line in path.read_text().splitlines() if line.strip() and not line.startswith("#")]
         if rows:
-            frames.append(pd.DataFrame(rows).apply(pd.to_numeric, errors="coerce").rename(columns={0: "t"}))
+            frame = pd.DataFrame(rows).apply(pd.to_numeric, errors="coerce").rename(columns={0: "t"})
+            if i + 1 < len(segments):
+                frame = frame[frame.t < float(segments[i + 1].name)]
+            frames.append(frame)
     if not frames:
         return pd.DataFrame(columns=["t", 1])
     table = pd.concat(frames).drop_duplicates(subset="t", keep="last").sort_values("t")
     return table.reset_index(drop=True)
+
+
+def discard_from(case: Path, restart_s: float) -> list[Path]:
+    """Before a restart from `restart_s`: remove the function-object folders that start at
+    or after it. The restart writes its own postProcessing/<function>/<restart_s>/, and
+    OpenFOAM, finding that folder's file already there, would write to a renamed file
+    (e.g. volFieldValue_0.dat) that the readers above never open: the restart's rows were
+    lost and a resumed run read only the killed run's partial table (session 3)."""
+    removed = []
+    root = case / "postProcessing"
+    for function in (root.iterdir() if root.exists() else []):
+        for start in _segments(function):
+            if float(start.name) >= restart_s - 1e-12:
+                shutil.rmtree(start)
+                removed.append(start)
+    return removed
 
 
 @dataclass

@@ -270,6 +270,9 @@ def run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int =
     if resume:
         record.extra = previous.extra
         record.wall_s, record.cpu_s = previous.wall_s, previous.cpu_s
+        # the solver restarts from the latest written time (startFrom latestTime); what the
+        # killed run's function objects wrote from that time on is recomputed
+        outputs.discard_from(case, _latest_time(case if np_ranks <= 1 else case / "processor0"))
     else:
         record.write(out)  # "running" before the old case goes: a stale "complete" never outlives it
         shutil.rmtree(case, ignore_errors=True)
@@ -361,6 +364,11 @@ def _finish(record: RunRecord, out: Path, case: Path, spec: CaseSpec, cpu0: floa
     last_dt = float(np.diff(frame.t_s.to_numpy()[-2:])[0]) if len(frame) > 1 else 0.0
     if status == "complete" and record.simulated_s < spec.end_time_s - max(1e-6 * spec.end_time_s, last_dt):
         problems.append(f"solver stopped at t = {record.simulated_s} s before endTime {spec.end_time_s} s")
+    solver_s = _last_log_time(case)
+    if status == "complete" and not frame.empty and \
+            float(frame.t_s.iloc[-1]) < solver_s - max(1e-6 * spec.end_time_s, 2 * last_dt):
+        problems.append(f"the function-object tables end at t = {float(frame.t_s.iloc[-1]):.6g} s "
+                        f"but the solver reached {solver_s:.6g} s: the run's output is incomplete")
     if status == "complete" and problems:
         status, message = "failed", "; ".join(problems)
     elif problems:

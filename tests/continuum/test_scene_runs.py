@@ -112,9 +112,14 @@ def test_result_is_reused_when_nothing_changed(smoke_runs):
     assert after["wall_s"] == before["wall_s"], "a valid result was recomputed"
 
 
-def test_interrupted_run_is_recorded_and_resumes(tmp_path):
+@pytest.mark.parametrize("interrupt_at", [1.2, 0.3], ids=["after_first_write", "before_first_write"])
+def test_interrupted_run_is_recorded_and_resumes(tmp_path, interrupt_at):
     """Ctrl-C mid-run: run.json says interrupted; the next call resumes from the latest
-    written time (not from 0) and completes."""
+    written time (from 0 when the interrupt came before the first write) and completes,
+    with a timeseries that reaches the end time. Before the first write, the restart's
+    function objects once wrote to renamed files (volFieldValue_0.dat) that the reader
+    never opened, and the run was called complete with the killed run's 0.14 s of
+    data out of 1 s (session 3, calibrate-c0)."""
     scene = "slot_hopper"
     # 4 times the smoke time (a --set variant, its own directory): after the first write
     # the solver still has ~2000 steps to go, so the interrupt cannot lose a race against
@@ -131,7 +136,7 @@ def test_interrupted_run_is_recorded_and_resumes(tmp_path):
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:  # until the solver is past its first field write
         times = re.findall(r"^Time = (\S+)", log.read_text(), flags=re.M) if log.exists() else []
-        if times and float(times[-1]) > 1.2 * first_write:
+        if times and float(times[-1]) > interrupt_at * first_write:
             break
         time.sleep(0.2)
     assert proc.poll() is None, "the run ended before it could be interrupted"
@@ -146,5 +151,12 @@ def test_interrupted_run_is_recorded_and_resumes(tmp_path):
     assert rec2["status"] == "complete"
     log = (out / "case/log.twoPhaseEulerFoam").read_text()
     starts = [line for line in log.splitlines() if line.startswith("Create mesh for time")]
-    assert len(starts) == 2 and starts[-1] != "Create mesh for time = 0", starts
+    assert len(starts) == 2, starts
+    assert (starts[-1] != "Create mesh for time = 0") == (interrupt_at > 1), starts
+    ts = pd.read_csv(out / "timeseries.csv")
+    # the whole run is in the timeseries: its last row within one output step of the end
+    # (case.py writes the function objects every step; the smoke step is under 1e-3 s)
+    assert ts.t_s.iloc[-1] >= end_time - 1e-3, ts.t_s.iloc[-1]
+    assert ts.t_s.is_monotonic_increasing
+    assert rec2["mass_balance_error"] < 1e-3
     shutil.rmtree(out)  # a --set variant: not one of the scene's own results (report tests)
