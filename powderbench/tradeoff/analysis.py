@@ -428,9 +428,18 @@ def points_of(ladders: dict, scene: Scene, key: str) -> tuple[list[Point], dict]
     return pts, refs
 
 
-def recommendation(scene: Scene, key: str, points: list[Point], refs: dict) -> str:
+def recommendation(scene: Scene, key: str, points: list[Point], refs: dict,
+                   ladders: dict | None = None) -> str:
     """A plain recommendation from the numbers: each engine's most accurate rung, then the
-    cheapest rung (either engine) that is within a factor 2 of the best error reached."""
+    cheapest rung (either engine) that is within a factor 2 of the best error reached. A
+    rung of a ladder that is not asymptotic says so: its small error may be luck (the
+    conical continuum met Beverloo within 1% at 1.33 mm, then fell 30% at 0.89 mm)."""
+    def caveat(engine: str) -> str:
+        c = (ladders or {}).get(engine)
+        c = c.convergence.get(key) if c is not None else None
+        if c is None or c.verdict in ("asymptotic", "converged"):
+            return ""
+        return f" (its ladder is {c.verdict}: not a mesh- or reduction-converged error)"
     from ..comparisons.report import seconds_text
     ok = [p for p in points if math.isfinite(p.error) and math.isfinite(p.cpu_s)]
     if not ok:
@@ -444,14 +453,15 @@ def recommendation(scene: Scene, key: str, points: list[Point], refs: dict) -> s
             continue
         b = min(mine, key=lambda p: (p.error, p.cpu_s))
         lines.append(f"{e} at {b.level_text}: error {100 * b.error:.3g}%, cost "
-                     f"{seconds_text(b.cpu_s)} CPU")
+                     f"{seconds_text(b.cpu_s)} CPU" + caveat(e))
     best = min(p.error for p in ok)
     good = [p for p in ok if p.error <= max(2 * best, best + 0.01)]
     pick = min(good, key=lambda p: p.cpu_s)
     ref = refs.get(pick.engine)
     lines.append(f"run {pick.engine} at {pick.level_text}: the cheapest rung within a factor 2 of "
                  f"the best error reached ({100 * best:.3g}%), error {100 * pick.error:.3g}% against "
-                 f"{ref.name if ref else 'no reference'}, {seconds_text(pick.cpu_s)} CPU")
+                 f"{ref.name if ref else 'no reference'}, {seconds_text(pick.cpu_s)} CPU"
+                 + caveat(pick.engine))
     return f"{scene.name} ({METRICS[key][0]}): " + "; ".join(lines)
 
 
@@ -601,6 +611,6 @@ def analyse(scene_names, root=RESULTS) -> tuple[list[SceneTradeoff], list[Fit], 
         pts, refs = points_of(ladders, scene, key)
         rows = break_even(pts)
         out.append(SceneTradeoff(scene, ladders, key, pts, refs, pareto_front(pts), rows,
-                                 recommendation(scene, key, pts, refs)))
+                                 recommendation(scene, key, pts, refs, ladders)))
     fits = cost_fits(all_ladders)
     return out, fits, projections(all_ladders, fits, root=root)

@@ -117,9 +117,13 @@ def assess(h, f, fs: float = FS, tolerance: float = ASYMPTOTIC_TOLERANCE,
                            e21=e21)
     ratio = eps21 / eps32 if eps32 != 0 else math.inf
     if ratio < 0:
+        # no order, but the band the rungs span bounds the ladder's uncertainty (Celik et
+        # al. 2008 report oscillatory convergence this way); it is not an extrapolation
+        spread = (max(fs_) - min(fs_)) / abs(f1) if f1 != 0 else math.nan
         return Convergence(hs, fs_, r21, r32, "oscillatory",
                            f"the differences change sign (f2 - f1 = {eps21:.4g}, f3 - f2 = "
-                           f"{eps32:.4g}): no observed order", e21=e21)
+                           f"{eps32:.4g}): no observed order; the three rungs span "
+                           f"{100 * spread:.3g}% of the finest value", e21=e21)
     if ratio >= 1:
         return Convergence(hs, fs_, r21, r32, "divergent",
                            f"the differences do not shrink on refinement (|f2 - f1| = "

@@ -58,6 +58,8 @@ def test_oscillatory_has_no_number():
     assert res.verdict == "oscillatory"
     assert res.p is None and res.extrapolated is None and res.gci_fine is None
     assert not res.has_estimate
+    # the band the rungs span, (1.10 - 0.95) / 1.02 = 14.7% of the finest (hand arithmetic)
+    assert "span 14.7% of the finest value" in res.reason
 
 
 def test_divergent_has_no_number():

@@ -99,12 +99,21 @@ def draining_series(scene, engine: str, t_end: float, rate_kg_s: float) -> pd.Da
     return pd.DataFrame(frame)
 
 
+#: continuum rates / R_inf of an oscillating ladder, coarse to fine; its three finest rungs
+#: (the ones the GCI uses) are 1.06, 0.97, 1.02: f2 - f1 and f3 - f2 change sign
+OSCILLATING = (1.10, 1.06, 0.97, 1.02)
+
+
+def continuum_rungs() -> int:
+    return len(rungs(load_scene(SCENE), "continuum"))
+
+
 def oscillating(engine: str, index: int, h: float) -> float:
-    """A continuum rate that goes down then up on refinement (1.06, 0.97, 1.02 x R_inf,
-    coarse to fine): f2 - f1 and f3 - f2 change sign. DEM keeps its converging law."""
+    """A continuum rate that goes down then up on refinement (OSCILLATING, whatever the
+    number of rungs the scene's ladder has). DEM keeps its converging law."""
     if engine == "dem":
         return law_rate(engine, index, h)
-    return LAW["continuum"]["r_inf"] * (1.06, 0.97, 1.02)[index]
+    return LAW["continuum"]["r_inf"] * OSCILLATING[len(OSCILLATING) - continuum_rungs() + index]
 
 
 @pytest.fixture
@@ -170,7 +179,7 @@ def test_report_from_converging_ladders(tmp_path, scene, reads_of_real_results):
     (st,) = results
     for engine in ENGINES:
         lad = st.ladders[engine]
-        assert [r.status for r in lad.results] == ["complete"] * 3
+        assert [r.status for r in lad.results] == ["complete"] * len(lad.results)
         # Eq 39 on exactly linear mass is the written slope (to fit round-off)
         for r in lad.results:
             assert r.values["rate"] == pytest.approx(rates[engine][r.rung.level_name], rel=1e-9)
@@ -228,18 +237,20 @@ def test_oscillating_continuum_ladder_has_no_extrapolation(tmp_path, scene, read
 
 
 def test_missing_rung_is_named_and_insufficient(tmp_path, scene, reads_of_real_results):
-    """continuum ladder1 never ran (no run.json): two rungs cannot make a GCI, the ladder is
-    "insufficient" and names the rung; the report still writes, the rung row says missing."""
+    """Only the coarsest and finest continuum rungs ran (the others have no run.json): two
+    rungs cannot make a GCI, the ladder is "insufficient" and names the missing rungs; the
+    report still writes, the rung rows say missing."""
+    n = continuum_rungs()
     root, out = tmp_path / "results", tmp_path / "reports"
-    write_ladder(root, scene, "continuum", skip={1})
+    write_ladder(root, scene, "continuum", skip=set(range(1, n - 1)))
     write_ladder(root, scene, "dem")
 
     md, _, results = report(root, out)
     lad = results[0].ladders["continuum"]
-    assert [r.status for r in lad.results] == ["complete", "missing", "complete"]
+    assert [r.status for r in lad.results] == ["complete"] + ["missing"] * (n - 2) + ["complete"]
     c = lad.convergence["rate"]
     assert c.verdict == "insufficient" and not c.has_estimate
-    assert "2 of 3 rungs" in c.reason and "ladder1: missing" in c.reason
+    assert f"2 of {n} rungs" in c.reason and "ladder1: missing" in c.reason
     row = gci_row(md, "continuum")
     assert "| insufficient |" in row and "ladder1: missing" in row
     assert f"missing: no result in results/{SCENE}/continuum/ladder1" in md
