@@ -238,8 +238,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     try:
         tasks = sweep([args.scene], (args.engine,), jobs=args.jobs, force=args.force,
                       np_ranks=args.np)
-    except KeyboardInterrupt:
-        return 130
     except SceneError as err:
         print(f"INVALID {err}")
         return 1

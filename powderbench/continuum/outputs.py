@@ -18,12 +18,19 @@ from ..runs.measures import bed_height_m
 MAX_TIMESERIES_ROWS = 400
 
 
-def _segments(root: Path) -> list[Path]:
-    """postProcessing/<function>/<start time>/ folders, one per (re)start, in time order."""
+def time_folders(root: Path) -> list[Path]:
+    """The sub-folders of `root` named by a time, in time order: a case's written times,
+    or postProcessing/<function>/<start time>/, one per (re)start."""
     if not root.exists():
         return []
     return sorted((p for p in root.iterdir() if p.is_dir() and _is_number(p.name)),
                   key=lambda p: float(p.name))
+
+
+def latest_time(root: Path) -> float:
+    """The latest written time of a case folder (or processor0/), 0 when none is written."""
+    folders = time_folders(root)
+    return float(folders[-1].name) if folders else 0.0
 
 
 def _is_number(text: str) -> bool:
@@ -39,7 +46,7 @@ def read_table(case: Path, function: str, file: str) -> pd.DataFrame:
     segment's rows at or after the next segment's start are dropped (a run killed after
     its last written time had computed past the time its restart begins from)."""
     frames = []
-    segments = _segments(case / "postProcessing" / function)
+    segments = time_folders(case / "postProcessing" / function)
     for i, start in enumerate(segments):
         path = start / file
         if not path.exists():
@@ -57,20 +64,17 @@ def read_table(case: Path, function: str, file: str) -> pd.DataFrame:
     return table.reset_index(drop=True)
 
 
-def discard_from(case: Path, restart_s: float) -> list[Path]:
+def discard_from(case: Path, restart_s: float) -> None:
     """Before a restart from `restart_s`: remove the function-object folders that start at
     or after it. The restart writes its own postProcessing/<function>/<restart_s>/, and
     OpenFOAM, finding that folder's file already there, would write to a renamed file
     (e.g. volFieldValue_0.dat) that the readers above never open: the restart's rows were
     lost and a resumed run read only the killed run's partial table (session 3)."""
-    removed = []
     root = case / "postProcessing"
     for function in (root.iterdir() if root.exists() else []):
-        for start in _segments(function):
+        for start in time_folders(function):
             if float(start.name) >= restart_s - 1e-12:
                 shutil.rmtree(start)
-                removed.append(start)
-    return removed
 
 
 @dataclass

@@ -157,19 +157,6 @@ def plan_fill(case: Path, spec: CaseSpec) -> tuple[float, float, float]:
     return top, floor, m0
 
 
-def _latest_time(case: Path) -> float:
-    times = [float(p.name) for p in case.iterdir() if p.is_dir() and _is_number(p.name)]
-    return max(times, default=0.0)
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-        return True
-    except ValueError:
-        return False
-
-
 class Progress:
     """Simulated time, steps per second and ETA, on one refreshed line (or a line every
     20 s when the output is not a terminal, e.g. in CI logs)."""
@@ -200,7 +187,7 @@ class Progress:
 def run_solver(case: Path, spec: CaseSpec, np_ranks: int, label: str) -> tuple[int, str, int]:
     """Run twoPhaseEulerFoam with progress and the watchdog; (exit code, log, steps)."""
     log_path = case / "log.twoPhaseEulerFoam"
-    start_t = _latest_time(case)
+    start_t = outputs.latest_time(case)
     with open(log_path, "a") as log:
         proc = subprocess.Popen(foam_command(["twoPhaseEulerFoam"], np_ranks), cwd=case,
                                 stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
@@ -272,7 +259,7 @@ def run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int =
         record.wall_s, record.cpu_s = previous.wall_s, previous.cpu_s
         # the solver restarts from the latest written time (startFrom latestTime); what the
         # killed run's function objects wrote from that time on is recomputed
-        outputs.discard_from(case, _latest_time(case if np_ranks <= 1 else case / "processor0"))
+        outputs.discard_from(case, outputs.latest_time(case if np_ranks <= 1 else case / "processor0"))
     else:
         record.write(out)  # "running" before the old case goes: a stale "complete" never outlives it
         shutil.rmtree(case, ignore_errors=True)
@@ -330,9 +317,10 @@ def _finish(record: RunRecord, out: Path, case: Path, spec: CaseSpec, cpu0: floa
     balance = outputs.mass_balance(case, spec.scene.powder.solid_density_kg_m3,
                                    spec.mesh.volume_factor, spec.open_patches, m0)
     frame = balance.frame
+    solver_s = _last_log_time(case)   # read once: the log of a long run is tens of MB
     if not frame.empty:
         # the solver's own last time: function-object rows can lag the final step
-        record.simulated_s = max(float(frame.t_s.iloc[-1]), _last_log_time(case))
+        record.simulated_s = max(float(frame.t_s.iloc[-1]), solver_s)
         record.steps = len(frame)
         record.time_step_s = record.simulated_s / record.steps if record.steps else None
         record.mass_balance_error = balance.error
@@ -364,7 +352,6 @@ def _finish(record: RunRecord, out: Path, case: Path, spec: CaseSpec, cpu0: floa
     last_dt = float(np.diff(frame.t_s.to_numpy()[-2:])[0]) if len(frame) > 1 else 0.0
     if status == "complete" and record.simulated_s < spec.end_time_s - max(1e-6 * spec.end_time_s, last_dt):
         problems.append(f"solver stopped at t = {record.simulated_s} s before endTime {spec.end_time_s} s")
-    solver_s = _last_log_time(case)
     if status == "complete" and not frame.empty and \
             float(frame.t_s.iloc[-1]) < solver_s - max(1e-6 * spec.end_time_s, 2 * last_dt):
         problems.append(f"the function-object tables end at t = {float(frame.t_s.iloc[-1]):.6g} s "

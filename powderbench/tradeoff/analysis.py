@@ -109,10 +109,15 @@ def _frequency(scene: Scene) -> float | None:
     return v.frequency_Hz if v and v.frequency_Hz > 0 and v.amplitude_m > 0 else None
 
 
+def _result_dir(root, scene: str, engine: str, level: str):
+    """results/<scene>/<engine>/<level>/ below `root`; the default root goes through
+    run_dir, so a results_under() block (the stress matrix, tests) moves it too."""
+    return run_dir(scene, engine, level) if root is RESULTS else root / scene / engine / level
+
+
 def read_rung(rung: Rung, root=RESULTS) -> RungResult:
     out = RungResult(rung)
-    directory = run_dir(rung.scene_name, rung.engine, rung.level_name) if root is RESULTS else \
-        root / rung.scene_name / rung.engine / rung.level_name
+    directory = _result_dir(root, rung.scene_name, rung.engine, rung.level_name)
     try:
         out.record = RunRecord.read(directory)
     except (OSError, ValueError, TypeError):
@@ -528,10 +533,8 @@ class Projection:
 
 
 def _standard(scene: str, engine: str, root=RESULTS) -> RunRecord | None:
-    directory = run_dir(scene, engine, "standard") if root is RESULTS else \
-        root / scene / engine / "standard"
     try:
-        rec = RunRecord.read(directory)
+        rec = RunRecord.read(_result_dir(root, scene, engine, "standard"))
     except (OSError, ValueError, TypeError):
         return None
     return rec if rec.complete else None
