@@ -6,8 +6,22 @@ import signal
 import sys
 
 from .scenes import SceneError, load_scene, select_models, shipped_scenes
-from .engines import engine as _engine
+from . import engines
 from .scenes.overrides import apply_overrides
+
+
+def _run_options() -> dict[str, tuple[list[str], str]]:
+    """{option: (engines that take it, help)} over the engines that load: each is a --flag
+    of `powderbench run` (Engine.options)."""
+    out: dict[str, tuple[list[str], str]] = {}
+    for name in engines.NAMES:
+        try:
+            options = engines.get(name).options
+        except NotImplementedError:
+            continue
+        for key, text in options.items():
+            out.setdefault(key, ([], text))[0].append(name)
+    return out
 
 
 def _scene_args(names: list[str]) -> list[str]:
@@ -41,9 +55,10 @@ def cmd_explain(args: argparse.Namespace) -> int:
         print(f"{scene.name}: {scene.description}")
         print(f"  Geldart group {sel.geldart.group}: {sel.geldart.reason}")
         print(f"  continuum geometry: {sel.continuum_geometry}")
-        for engine in ("continuum", "dem"):
-            print(f"  {engine}:")
-            for c in sel.for_engine(engine):
+        for engine in engines.NAMES:
+            unfit = engines.get(engine).not_applicable(scene)
+            print(f"  {engine}:" + (f" not applicable: {unfit}" if unfit else ""))
+            for c in engines.get(engine).models(scene):
                 mark = "on " if c.active else "off"
                 print(f"    [{mark}] {c.name}: {c.detail}\n          why: {c.reason}")
         for w in sel.warnings:
@@ -65,34 +80,29 @@ def cmd_doctor(args: argparse.Namespace) -> int:
 
 def cmd_run(args: argparse.Namespace) -> int:
     """Run scenes through one engine; one scene's failure does not stop the next."""
-    import inspect
     try:
-        run_scene, RefusedScene = _engine(args.engine)
+        engine = engines.get(args.engine)
     except NotImplementedError as err:
         print(f"ERROR {err}")
         return 2
-    kwargs = {}
-    if args.engine == "dem":
-        from .dem.physics import DemOptions
-        opts = {}
-        if args.dt_fraction is not None:
-            opts["time_step_fraction"] = args.dt_fraction
-        kwargs["options"] = DemOptions(**opts)
-    elif args.dt_fraction is not None:
-        print("ERROR --dt-fraction applies to --engine dem only")
+    known = _run_options()
+    options = {k: getattr(args, k) for k in known if getattr(args, k, None) is not None}
+    for key in sorted(set(options) - set(engine.options)):
+        print(f"ERROR --{key.replace('_', '-')} applies to --engine {' or '.join(known[key][0])} only")
         return 2
     failed = 0
     for name in _scene_args(args.scenes):
         try:
             scene = load_scene(name)
-            call = dict(kwargs)
+            variant = None
             if args.set:
-                if "variant" not in inspect.signature(run_scene).parameters:
-                    raise RefusedScene(f"--set: engine {args.engine} does not run single "
-                                       "variants yet")
-                scene, call["variant"] = apply_overrides(scene, args.set)
-            records = run_scene(scene, args.level, args.np, force=args.force, **call)
-        except (SceneError, RefusedScene) as err:
+                scene, variant = apply_overrides(scene, args.set)
+            records = engine.run(scene, args.level, args.np, force=args.force, variant=variant,
+                                 options=options)
+        except engines.NotApplicable as why:
+            print(f"NOT APPLICABLE {name} ({args.engine}): {why}")
+            continue
+        except (SceneError, engine.RefusedScene) as err:
             print(f"REFUSED {name}: {err}")
             failed += 1
             continue
@@ -285,7 +295,7 @@ def cmd_tradeoff(args: argparse.Namespace) -> int:
 
 def cmd_closures(args: argparse.Namespace) -> int:
     """The closure study (studies/closures.toml): run what is missing, print its table."""
-    from .comparisons.report import markdown_table
+    from .reporting import markdown_table
     from .tradeoff import closures
     study = closures.load_study()
     failed = closures.run_missing(study, jobs=args.jobs, force=args.force) if args.run else 0
@@ -296,7 +306,7 @@ def cmd_closures(args: argparse.Namespace) -> int:
 
 def cmd_orifice(args: argparse.Namespace) -> int:
     """The orifice study (studies/orifice.toml): run what is missing, print the fit."""
-    from .comparisons.report import markdown_table
+    from .reporting import markdown_table
     from .tradeoff import orifice
     study = orifice.load_study()
     failed = orifice.run_missing(study, jobs=args.jobs) if args.run else 0
@@ -315,7 +325,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_explain)
     p = sub.add_parser("run", help="run scenes through one engine; results/<scene>/<engine>/<level>/")
     p.add_argument("scenes", nargs="*", help="scene files or shipped scene names (default: all)")
-    p.add_argument("--engine", choices=("continuum", "dem"), required=True)
+    p.add_argument("--engine", choices=engines.NAMES, required=True)
     p.add_argument("--level", default="smoke", help="fidelity level of the scene (default: smoke)")
     p.add_argument("--np", type=int, default=1, help="MPI ranks (default 1)")
     p.add_argument("--force", action="store_true", help="rerun even if a valid result exists")
@@ -323,9 +333,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override a scene field (dotted, e.g. operations.vibration.0."
                         "frequency_Hz=30); runs that one variant instead of the scene's sweep, "
                         "in results/<scene>/<engine>/<level>/<field>_<value>/")
-    p.add_argument("--dt-fraction", type=float, default=None,
-                   help="DEM time step as a fraction of the Rayleigh time (default 0.2; "
-                        "refused above 0.3)")
+    for key, (takers, text) in _run_options().items():
+        p.add_argument(f"--{key.replace('_', '-')}", type=float, default=None,
+                       help=f"{' and '.join(takers)}: {text}")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("dem-check", help="DEM checks at a level: Beverloo ratio of the hoppers, "
                                          "bed expansion with Gamma, particle balance")
@@ -394,7 +404,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sweep", help="run a scene's resolution ladder ([ladder] table) through "
                                       "one engine; results/<scene>/<engine>/ladder<i>/")
     p.add_argument("scene")
-    p.add_argument("--engine", choices=("continuum", "dem"), required=True)
+    p.add_argument("--engine", choices=engines.models(), required=True)
     p.add_argument("--jobs", type=int, default=1, help="rungs at a time (default 1)")
     p.add_argument("--np", type=int, default=1, help="MPI ranks per rung (default 1)")
     p.add_argument("--force", action="store_true", help="rerun even finished rungs")

@@ -1,13 +1,123 @@
-"""The engines `powderbench run` knows: each module provides run_scene(scene, level, np,
-force=...) returning a list of RunRecords (one per variant) and RefusedScene for input it
-refuses."""
+"""The engines, found by name (run-time selection in the spirit of OpenFOAM's): every
+command loops over ENGINES and asks an Engine, never an engine's name, what differs.
+
+An engine is one module holding `ENGINE`, an instance of an Engine subclass, plus one line
+in ENGINES. The subclass states the few things that differ between engines: how a scene
+is run, which runs a scene asks of it, where it has no valid model, and how its run.json
+reads (size, throughput, plane depth, reductions). The rest (collecting, comparing,
+reporting, trade-off, stability matrix) is written once against this interface.
+"""
 from __future__ import annotations
 
-ENGINES = {"continuum": "powderbench.continuum.runner", "dem": "powderbench.dem.runner"}
+import importlib
+import math
+
+from .runs.record import RunRecord
+from .scenes import Scene, select_models
+from .scenes.selection import Choice
+
+#: name -> the module that holds ENGINE; "model" engines first, in the order tables use
+ENGINES = {"continuum": "powderbench.continuum.engine",
+           "dem": "powderbench.dem.engine",
+           "analytic": "powderbench.analytic.engine"}
+NAMES = tuple(ENGINES)
+
+#: a model engine is a competitor (cost ratios, Pareto fronts, break-evens); a reference
+#: engine is a line to compare with, never a competitor
+MODEL, REFERENCE = "model", "reference"
+#: what a report says of a (scene, engine) that the engine has no valid model for
+NOT_APPLICABLE = "not applicable"
+#: largest |m_domain + m_out - m0| / m0 at the end of a run that counts as mass conserved
+MASS_BALANCE_LIMIT = 1e-3
+#: solids fraction a run may overshoot alpha_max by and stay within bounds
+ALPHA_SLACK = 0.01
 
 
-def engine(name: str):
-    import importlib
+class NotApplicable(Exception):
+    """The engine has no valid model of the scene: neither refused input nor a failure."""
+
+
+class Engine:
+    name: str = ""
+    role: str = MODEL
+    size_unit: str = ""           # what its size counts: "cells", "particles", ""
+    throughput_unit: str = ""
+    color: str = "0.4"            # for figures
+    marker: str = "o"
+    #: run options (`powderbench run --<flag>`) it takes: {attribute: help}
+    options: dict[str, str] = {}
+    #: smoke regression bands (comparisons/thresholds.py): metric -> (relative tolerance,
+    #: "band" or "max"); what rounding on another CPU can move the engine's numbers by
+    tolerances: dict[str, tuple[float, str]] = {}
+
+    class RefusedScene(ValueError):
+        """Input the engine refuses before any compute."""
+
+    # ------------------------------------------------------------------- running
+    def run(self, scene: Scene, level: str, np_ranks: int = 1, *, force: bool = False,
+            variant: str | None = None, options: dict | None = None) -> list[RunRecord]:
+        raise NotImplementedError
+
+    def variants(self, scene: Scene) -> list[str]:
+        """The runs a scene asks of the engine, by the folder names its runner writes
+        ('' for the scene itself)."""
+        return [""]
+
+    def code_hash(self) -> str:
+        raise NotImplementedError
+
+    def not_applicable(self, scene: Scene) -> str | None:
+        """Why the engine has no valid model of this scene; None where it has one."""
+        return None
+
+    def models(self, scene: Scene) -> list[Choice]:
+        """The sub-models the engine runs for the scene, on or off, each with its reason."""
+        return select_models(scene).for_engine(self.name)
+
+    def absolute_tolerance(self, metric: str, row: dict) -> float:
+        """The floor under a relative band, for values near zero (nothing drained yet)."""
+        return 0.0
+
+    def bounds(self, record: RunRecord, alpha_max: float) -> tuple[bool, str]:
+        """(within physical bounds, the bounds in words) of a finished run, for the
+        stability matrix: mass conserved, and whatever else the engine records."""
+        err = record.mass_balance_error
+        ok = err is not None and math.isfinite(err) and err <= MASS_BALANCE_LIMIT
+        return ok, (f"mass balance {err:.2g}" if err is not None else "mass balance ?") + \
+            ("" if ok else "; OUT: mass balance")
+
+    # ------------------------------------------------------------ reading a record
+    def size(self, record: RunRecord) -> float:
+        return math.nan
+
+    def throughput(self, record: RunRecord) -> float:
+        """Work units per CPU second (cell-steps, particle-steps)."""
+        return math.nan
+
+    def depth_m(self, record: RunRecord, scene: Scene) -> float:
+        """The depth a plane scene's rate is divided by (the slot's or the box's)."""
+        return getattr(scene.geometry, "depth_m", 1.0)
+
+    def fill_fraction(self, record: RunRecord) -> float:
+        """The share of the scene's fill the run holds; NaN for an engine that never
+        reduces it."""
+        return math.nan
+
+    def vibration_model(self, record: RunRecord, frequency_Hz: float | None) -> str:
+        return ""
+
+    def full_run(self, record: RunRecord, scene: Scene) -> tuple[float, str]:
+        """(CPU s, rule) of the whole operation (operations.run_time_s) at this run's size."""
+        sim = record.simulated_s or 0.0
+        per_sim = record.cpu_s / sim if sim > 0 else math.nan
+        return (per_sim * scene.operations.run_time_s,
+                f"this level's CPU s per simulated s x operations.run_time_s = "
+                f"{scene.operations.run_time_s:g} s (same size)")
+
+
+def get(name: str) -> Engine:
+    if name not in ENGINES:
+        raise ValueError(f"engine = {name!r}: allowed {', '.join(ENGINES)}")
     try:
         module = importlib.import_module(ENGINES[name])
     except ModuleNotFoundError as err:
@@ -15,4 +125,32 @@ def engine(name: str):
             raise NotImplementedError(f"--engine {name}: not implemented yet "
                                       f"({ENGINES[name]} is missing)") from None
         raise
-    return module.run_scene, module.RefusedScene
+    return module.ENGINE
+
+
+def _of_role(role: str) -> tuple[str, ...]:
+    out = []
+    for name in NAMES:
+        try:
+            if get(name).role == role:
+                out.append(name)
+        except NotImplementedError:     # named by `powderbench run --engine NAME` when asked
+            continue
+    return tuple(out)
+
+
+def models() -> tuple[str, ...]:
+    """The competing engines, in registry order."""
+    return _of_role(MODEL)
+
+
+def references() -> tuple[str, ...]:
+    return _of_role(REFERENCE)
+
+
+def variant_names(name: str, scene: Scene) -> list[str]:
+    return get(name).variants(scene)
+
+
+def code_hash(name: str) -> str:
+    return get(name).code_hash()

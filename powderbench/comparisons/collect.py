@@ -17,12 +17,14 @@ from pathlib import Path
 
 import pandas as pd
 
+from .. import engines
+from ..analytic import beverloo
+from ..engines import NAMES as ENGINES, variant_names
 from ..paths import REPO, RESULTS
 from ..runs import RunRecord, archive, provenance, read_timeseries
 from ..scenes import Scene, SceneError, load_scene, shipped_scenes
 from . import metrics, references
 
-ENGINES = ("continuum", "dem")
 VIBRATION_MODELS = ("wall_heat_flux", "sinusoidal_gravity")
 
 
@@ -92,16 +94,22 @@ def read_run(directory: Path, scene: str, engine: str, level: str, variant: str 
 
 
 def find_runs(level: str, scenes: list[str] | None = None, root: Path = RESULTS,
-              engines: tuple[str, ...] = ENGINES) -> list[Run]:
+              names_of_engines: tuple[str, ...] = ENGINES) -> list[Run]:
     """Every run at `level` below root, or in the archive where root has no current run
-    (archive.pick; an archived run of other code or scene is 'stale'); a (scene, engine)
-    with none is one 'missing' run."""
+    (archive.pick; an archived run of other code or scene is 'stale'); each run the scene
+    asks of an engine (engines.variant_names) and neither holds is a 'missing' run; an
+    engine with no valid model of the scene gives one 'not applicable' run, with its reason."""
     names = scenes or [p.stem for p in shipped_scenes()]
     stored = archive.for_results(root)
     out = []
     for scene in names:
-        for engine in engines:
+        asked, unfit = _asked(scene)
+        for engine in names_of_engines:
             base = root / scene / engine / level
+            if engine in unfit:
+                out.append(Run(scene, engine, level, None, base, status=engines.NOT_APPLICABLE,
+                               message=unfit[engine]))
+                continue
             kept = stored / scene / engine / level if stored else None
             found, slots = [], []
             if (base / "run.json").exists() or (kept is not None and (kept / "run.json").exists()):
@@ -116,9 +124,25 @@ def find_runs(level: str, scenes: list[str] | None = None, root: Path = RESULTS,
                 if choice.stale:
                     run.status, run.message = "stale", choice.stale
                 found.append(run)
-            out.extend(found or [Run(scene, engine, level, None, base, status="missing",
-                                     message=f"no result in {_rel(base)}")])
+            have = {run.variant or "" for run in found}
+            for variant in asked.get(engine, [""] if not found else []):
+                if variant not in have:
+                    here = base / variant if variant else base
+                    found.append(Run(scene, engine, level, variant or None, here, status="missing",
+                                     message=f"no result in {_rel(here)}"))
+            out.extend(found)
     return out
+
+
+def _asked(scene_name: str) -> tuple[dict[str, list[str]], dict[str, str]]:
+    """({engine: the variant names a shipped scene asks of it}, {engine: why it has no valid
+    model of the scene}); empty for a scene that does not load (its runs are still listed)."""
+    try:
+        scene = load_scene(scene_name)
+    except (SceneError, FileNotFoundError):
+        return {}, {}
+    unfit = {e: why for e in ENGINES if (why := engines.get(e).not_applicable(scene))}
+    return {e: variant_names(e, scene) for e in ENGINES if e not in unfit}, unfit
 
 
 def levels_present(root: Path = RESULTS) -> list[str]:
@@ -201,23 +225,17 @@ def run_row(run: Run) -> dict:
         return row
     row["own"] = run.key in own_keys(scene)
     f, a = vibration_of(scene, run.variant)
-    model = None
-    if rec is not None:
-        model = rec.extra.get("vibration_model") if run.engine == "continuum" else \
-            ("moving wall" if f else None)
+    engine = engines.get(run.engine)
     row.update(frequency_Hz=f if (f and a) else math.nan,
-               gamma=references.gamma(a, f, references.gravity(scene)) if (f and a) else math.nan,
-               vibration_model=model or "", rate_unit=references.rate_unit(scene))
+               gamma=references.gamma(a, f, beverloo.gravity(scene)) if (f and a) else math.nan,
+               vibration_model=engine.vibration_model(rec, f) if rec is not None else "",
+               rate_unit=references.rate_unit(scene), role=engine.role)
     if rec is None:
         return row
-    dem = rec.extra.get("dem", {}) if run.engine == "dem" else {}
-    depth = 1.0
-    if references.is_plane(scene):
-        depth = dem.get("slab_depth_m") or getattr(scene.geometry, "depth_m", 1.0)
-    reductions = {r.get("name"): r.get("factor") for r in dem.get("reductions", [])}
-    fill_factor = reductions.get("smaller fill", 1.0) or 1.0
-    row.update(depth_m=depth, dem_fill_fraction=fill_factor if run.engine == "dem" else math.nan,
-               dem_diameter_m=dem.get("diameter_m", math.nan))
+    depth = engine.depth_m(rec, scene) if references.is_plane(scene) else 1.0
+    fill_factor = engine.fill_fraction(rec)
+    row.update(depth_m=depth, dem_fill_fraction=fill_factor,
+               dem_diameter_m=(rec.extra.get("dem") or {}).get("diameter_m", math.nan))
     ts = run.ts
     if ts is not None and len(ts):
         rate = metrics.discharge_rate(ts) if "discharge" in scene.measure else None
@@ -233,7 +251,7 @@ def run_row(run: Run) -> dict:
         if "discharge" in scene.measure or "time_to_empty" in scene.measure:
             row["drained_fraction"] = metrics.drained_fraction(ts)
             row["time_to_empty_s"] = metrics.time_to_empty_s(ts)
-            row["time_to_empty_comparable"] = run.engine == "continuum" or fill_factor == 1.0
+            row["time_to_empty_comparable"] = not fill_factor < 1.0   # NaN: never reduced
         if "bed_height" in scene.measure:
             bed = metrics.bed_height_over_cycles(ts, f if (f and a) else None)
             beds = ts.bed_height_m.dropna()
@@ -245,29 +263,16 @@ def run_row(run: Run) -> dict:
         row["mass_balance_max"] = metrics.mass_balance_max(ts)
     cpu, sim = _num(rec.cpu_s), _num(rec.simulated_s)
     per_sim = cpu / sim if sim > 0 else math.nan
-    if run.engine == "continuum":
-        size, size_unit = rec.cells, "cells"
-        throughput = rec.cells * rec.steps / cpu if (rec.cells and cpu > 0) else math.nan
-        thr_unit = "cell-steps/CPU s"
-    else:
-        size, size_unit = rec.particles, "particles"
-        throughput = _num(rec.extra.get("particle_steps_per_cpu_s"))
-        if not throughput > 0 and rec.particles and cpu > 0:
-            throughput = rec.particles * rec.steps / cpu
-        thr_unit = "particle-steps/CPU s"
-    projection = rec.extra.get("full_size_projection") or {}
-    run_time = scene.operations.run_time_s
-    row.update(mass_balance_error=_num(rec.mass_balance_error), size=_num(size), size_unit=size_unit,
+    full_cpu, full_rule = engine.full_run(rec, scene)
+    row.update(mass_balance_error=_num(rec.mass_balance_error), size=engine.size(rec),
+               size_unit=engine.size_unit,
                cells=_num(rec.cells), particles=_num(rec.particles), steps=_num(rec.steps),
                time_step_s=_num(rec.time_step_s), simulated_s=sim,
                target_simulated_s=_num(rec.target_simulated_s), wall_s=_num(rec.wall_s), cpu_s=cpu,
-               cpu_per_sim_s=per_sim, throughput=throughput, throughput_unit=thr_unit,
+               cpu_per_sim_s=per_sim, throughput=engine.throughput(rec),
+               throughput_unit=engine.throughput_unit,
                peak_MiB=_num(rec.peak_memory_MiB), mpi_ranks=rec.mpi_ranks,
-               full_run_cpu_s=(_num(projection.get("cpu_s")) if run.engine == "dem"
-                               else per_sim * run_time),
-               full_run_rule=(projection.get("rule", "") if run.engine == "dem" else
-                              f"this level's CPU s per simulated s x operations.run_time_s = "
-                              f"{run_time:g} s (same mesh)"),
+               full_run_cpu_s=full_cpu, full_run_rule=full_rule,
                models=", ".join(m["name"] for m in rec.models if m.get("active")),
                engine_version=rec.engine_version, code_hash=rec.code_hash,
                scene_hash=rec.scene_hash,

@@ -19,9 +19,10 @@ import threading
 import time
 from dataclasses import dataclass, field
 
+from .. import engines
+from ..engines import NAMES as ENGINES, variant_names
 from ..paths import REPO, REPORTS
 from ..scenes import Scene, SceneError, load_scene, shipped_scenes
-from .collect import ENGINES
 
 #: wall-clock budgets of `make compare` on 2 cores (issue 6)
 BUDGET_S = {"smoke": 600.0, "standard": 7200.0}
@@ -29,14 +30,8 @@ _PROGRESS = re.compile(r"^(?P<label>.*?)[:\]]?\s*t = (?P<t>[-+0-9.eE]+) ?/ ?(?P<
 
 
 def expected_runs(scene: Scene, engine: str) -> int:
-    """How many runs (variants) a scene makes in an engine: one per sweep value, times the
-    continuum's vibration representations when it asks for more than one."""
-    n = len(scene.sweep.values) if scene.sweep else 1
-    if engine == "continuum":
-        models = {m for v in scene.operations.vibration if v.frequency_Hz > 0 and v.amplitude_m > 0
-                  for m in v.models}
-        n *= max(1, len(models))
-    return n
+    """How many runs (variants) a scene makes in an engine, as its runner names them."""
+    return len(variant_names(engine, scene))
 
 
 @dataclass
@@ -112,7 +107,7 @@ def run_jobs(jobs: list[Job], level: str, np_ranks: int = 1, force: bool = False
                 except queue.Empty:
                     break
                 start = time.monotonic()
-                short = ("cont " if job.engine == "continuum" else "dem ") + job.scene
+                short = f"{job.engine[:4]} {job.scene}"
                 bar.update(lanes[w], description=_short(short, 18), completed=0, count="0%",
                            info="starting")
                 log = open(logs / f"{job.engine}_{job.scene}.log", "w")
@@ -194,30 +189,33 @@ def _clock(s: float) -> str:
     return f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}"
 
 
-def plan_jobs(scenes: list[str] | None, engines: tuple[str, ...] = ENGINES) -> tuple[list[Job], dict]:
-    """Jobs in engine order (every continuum scene, then every DEM scene); scenes that do
-    not load are failures of both engines, with the validation message."""
+def plan_jobs(scenes: list[str] | None, names_of_engines: tuple[str, ...] = ENGINES
+              ) -> tuple[list[Job], dict]:
+    """Jobs in engine order (every scene of the first engine, then the next); scenes that
+    do not load are failures of every engine, with the validation message; a scene an
+    engine has no valid model of is no job (the report says why)."""
     names = scenes or [p.stem for p in shipped_scenes()]
     jobs, invalid = [], {}
-    for engine in engines:
+    for engine in names_of_engines:
         for name in names:
             try:
                 scene = load_scene(name)
             except SceneError as err:
                 invalid[(name, engine)] = f"scene invalid: {err}"
                 continue
-            jobs.append(Job(engine, name, expected_runs(scene, engine)))
+            if engines.get(engine).not_applicable(scene) is None:
+                jobs.append(Job(engine, name, expected_runs(scene, engine)))
     return jobs, invalid
 
 
 def compare(level: str, scenes: list[str] | None = None, force: bool = False, np_ranks: int = 1,
-            workers: int = 1, engines: tuple[str, ...] = ENGINES) -> int:
+            workers: int = 1, names_of_engines: tuple[str, ...] = ENGINES) -> int:
     from rich.console import Console
 
     from . import report
 
     console = Console(stderr=True)
-    jobs, failures = plan_jobs(scenes, engines)
+    jobs, failures = plan_jobs(scenes, names_of_engines)
     console.print(f"[bold]powderbench compare[/]: {len(jobs)} scene runs ({sum(j.runs for j in jobs)} "
                   f"variants) at level {level}, {workers} at a time, reusing valid results"
                   + (" (--force: rerunning all)" if force else ""))

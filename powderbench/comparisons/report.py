@@ -13,119 +13,22 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .. import engines
+from ..analytic import beverloo
 from ..paths import REPO, REPORTS, RESULTS
+from ..reporting import (compact_models, footer, html_gallery, html_page_start, html_table,
+                         length_text, made_text, markdown_table, pct, pyplot, rate_text,
+                         seconds_text, sig, to_float as _f)
 from ..runs import read_timeseries
 from . import collect, metrics, references
 from .collect import Stamp, scene_of
 
-ENGINE_COLOR = {"continuum": "#1f77b4", "dem": "#d62728"}
 MODEL_STYLE = {"wall_heat_flux": ("#1f77b4", "o", "continuum, pseudo-heat-flux wall (Eq 28-30)"),
                "sinusoidal_gravity": ("#ff7f0e", "s", "continuum, sinusoidal gravity (Eq 31)"),
                "moving wall": ("#d62728", "^", "DEM, moving floor")}
 STATUS_OK = "complete"
 
 
-# ----------------------------------------------------------------------------- format
-def _f(x) -> float:
-    try:
-        return float(x)
-    except (TypeError, ValueError):
-        return math.nan
-
-
-def sig(x, digits: int = 3) -> str:
-    x = _f(x)
-    if not math.isfinite(x):
-        return "–"
-    if x == 0:
-        return "0"
-    if abs(x) >= 1e5 or abs(x) < 1e-3:
-        return f"{x:.{digits - 1}e}"
-    return f"{x:.{digits}g}"
-
-
-def pct(x) -> str:
-    x = _f(x)
-    return "–" if not math.isfinite(x) else f"{100 * x:+.1f}%"
-
-
-def rate_text(value, unit: str, stderr=None) -> str:
-    v = _f(value)
-    if not math.isfinite(v):
-        return "–"
-    if unit == "kg/s":
-        s = f"{1000 * v:.4g} g/s"
-        if math.isfinite(_f(stderr)):
-            s = f"{1000 * v:.4g} ± {1000 * _f(stderr):.2g} g/s"
-        return s
-    s = f"{v:.4g} kg/s/m"
-    if math.isfinite(_f(stderr)):
-        s = f"{v:.4g} ± {_f(stderr):.2g} kg/s/m"
-    return s
-
-
-def seconds_text(s) -> str:
-    s = _f(s)
-    if not math.isfinite(s):
-        return "–"
-    if s < 120:
-        return f"{s:.3g} s"
-    if s < 7200:
-        return f"{s / 60:.3g} min"
-    if s < 2 * 86400:
-        return f"{s / 3600:.3g} h"
-    if s < 2 * 365.25 * 86400:
-        return f"{s / 86400:.3g} d"
-    return f"{s / (365.25 * 86400):.3g} yr"
-
-
-def length_text(x) -> str:
-    x = _f(x)
-    if not math.isfinite(x):
-        return "–"
-    return f"{1000 * x:.3g} mm" if x >= 1e-3 else f"{1e6 * x:.3g} um"
-
-
-def made_text(row) -> str:
-    """Where a row's numbers come from: 'run' (made here) or 'archive', with the run's
-    date and commit (benchmarks/, runs/archive.py)."""
-    source = row.get("source") or ""
-    if not source:
-        return "–"
-    when = " ".join(x for x in (str(row.get("run_date") or ""), str(row.get("run_commit") or "")) if x)
-    return f"{source}: {when}" if when else source
-
-
-def compact_models(text) -> str:
-    """'a:x, a:y, b' -> 'a (x, y), b': the per-wall choices of one model on one line."""
-    if not isinstance(text, str) or not text:
-        return "–"
-    groups: dict[str, list[str]] = {}
-    for name in (n.strip() for n in text.split(",")):
-        head, _, wall = name.partition(":")
-        groups.setdefault(head, [])
-        if wall:
-            groups[head].append(wall)
-    return ", ".join(f"{h} ({', '.join(w)})" if w else h for h, w in groups.items())
-
-
-def _footer(fig, stamp: str, note: str = "") -> None:
-    """The provenance stamp (level, commit, date) bottom right; a note on the line above."""
-    fig.text(0.995, 0.008, stamp, ha="right", va="bottom", fontsize=7.5, color="0.3")
-    if note:
-        fig.text(0.005, 0.045, note, ha="left", va="bottom", fontsize=7.5, color="0.45")
-
-
-def _plt():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    plt.rcParams.update({"font.size": 10, "axes.grid": True, "grid.alpha": 0.3,
-                         "figure.dpi": 110, "savefig.dpi": 110})
-    return plt
-
-
-# ----------------------------------------------------------------------------- figures
 def _series(directory: Path) -> pd.DataFrame | None:
     try:
         return read_timeseries(REPO / directory)
@@ -138,11 +41,11 @@ def mass_figure(scene_name: str, rows: pd.DataFrame, st: Stamp, out: Path) -> Pa
     scene = scene_of(scene_name)
     if scene is None:
         return None
-    plt = _plt()
+    plt = pyplot()
     plane = references.is_plane(scene)
     scale, unit = (1.0, "kg per m of depth") if plane else (1000.0, "g")
     fig, ax = plt.subplots(figsize=(7.2, 4.6))
-    t_max, plotted, fit_labelled = 0.0, 0, False
+    t_max, plotted, fit_labelled, reference_plotted = 0.0, 0, False, False
     for _, r in rows.iterrows():
         ts = _series(r.directory) if r.status == STATUS_OK else None
         if ts is None:
@@ -151,8 +54,9 @@ def mass_figure(scene_name: str, rows: pd.DataFrame, st: Stamp, out: Path) -> Pa
         d = ts[["t_s", col]].dropna()
         depth = _f(r.get("depth_m")) if plane else 1.0
         drained = (d[col].iloc[0] - d[col]) / depth * scale
+        engine = engines.get(r.engine)
         label = r.engine + (f" ({r.variant})" if r.variant else "")
-        if r.engine == "dem" and _f(r.get("dem_fill_fraction")) < 1:
+        if _f(r.get("dem_fill_fraction")) < 1:
             label += f" [{r.dem_fill_fraction:g} of the fill, d = {length_text(r.dem_diameter_m)}]"
         rate = _f(r.get("rate"))
         if math.isfinite(rate):
@@ -161,11 +65,12 @@ def mass_figure(scene_name: str, rows: pd.DataFrame, st: Stamp, out: Path) -> Pa
                 label += f", {pct(r.diff_reference)} vs Beverloo"
         else:
             label += "\n    Eq 39: not yet draining (< 1% out)"
-        color = ENGINE_COLOR.get(r.engine, "k")
-        style = "-" if not r.variant else ":"
-        ax.plot(d.t_s, drained, style, color=color, lw=2, label=label)
+        reference = engine.role == engines.REFERENCE
+        reference_plotted = reference_plotted or reference
+        style = "-." if reference else ("-" if not r.variant else ":")
+        ax.plot(d.t_s, drained, style, color=engine.color, lw=2, label=label)
         t_max, plotted = max(t_max, float(d.t_s.iloc[-1])), plotted + 1
-        if math.isfinite(rate) and r.rate_window:
+        if math.isfinite(rate) and r.rate_window and not reference:
             a, b = (float(x) for x in r.rate_window.replace(" s", "").split("-"))
             tt = np.array([a, b])
             m_a = float(np.interp(a, d.t_s, drained))
@@ -175,8 +80,9 @@ def mass_figure(scene_name: str, rows: pd.DataFrame, st: Stamp, out: Path) -> Pa
     ref = references.beverloo(scene)
     if ref is not None and t_max > 0:
         tt = np.linspace(0, t_max, 50)
-        ax.plot(tt, ref.value * scale * tt, color="0.25", lw=1.5,
-                label=f"{ref.name}: {rate_text(ref.value, ref.unit)} (from t = 0)")
+        if not reference_plotted:      # the analytic engine's run is this line, emptying included
+            ax.plot(tt, ref.value * scale * tt, color="0.25", lw=1.5,
+                    label=f"{ref.name}: {rate_text(ref.value, ref.unit)} (from t = 0)")
         ax.fill_between(tt, ref.low * scale * tt, ref.high * scale * tt, color="0.5", alpha=0.15,
                         label=f"Beverloo band (C, k ranges): {rate_text(ref.low, ref.unit)}"
                               f" – {rate_text(ref.high, ref.unit)}")
@@ -196,7 +102,7 @@ def mass_figure(scene_name: str, rows: pd.DataFrame, st: Stamp, out: Path) -> Pa
     ax.set_ylim(bottom=0)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8, loc="upper left", framealpha=0.9)
-    _footer(fig, str(st), "continuum: mass above the orifice; DEM: mass above the outlet plane")
+    footer(fig, str(st), "continuum: mass above the orifice; DEM: mass above the outlet plane")
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     path = out / f"mass_{scene_name}.png"
     fig.savefig(path)
@@ -210,7 +116,7 @@ def bed_figure(scene_name: str, rows: pd.DataFrame, st: Stamp, out: Path) -> Pat
     short = False
     ok = rows[(rows.status == STATUS_OK) & rows.bed_mean_m.notna() & rows.frequency_Hz.notna()] \
         if "bed_mean_m" in rows else rows.iloc[0:0]
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.2, 4.6))
     for model, (color, marker, label) in MODEL_STYLE.items():
         g = ok[ok.vibration_model == model].sort_values("frequency_Hz")
@@ -231,13 +137,13 @@ def bed_figure(scene_name: str, rows: pd.DataFrame, st: Stamp, out: Path) -> Pat
     short = math.isfinite(_f(cycles)) and cycles < 2
     if scene is not None and scene.operations.vibration and not ok.empty:
         amp = scene.operations.vibration[0].amplitude_m
-        g0 = references.gravity(scene)
+        g0 = beverloo.gravity(scene)
         top = ax.secondary_xaxis("top", functions=(lambda f: amp * (2 * np.pi * np.asarray(f)) ** 2 / g0,
                                                    lambda G: np.sqrt(np.asarray(G) * g0 / amp) / (2 * np.pi)))
         top.set_xlabel(f"Γ = A ω² / g  (A = {1000 * amp:g} mm)")
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8.5, loc="best", framealpha=0.9)
-    _footer(fig, str(st), "error bars: time-weighted standard deviation within the window"
+    footer(fig, str(st), "error bars: time-weighted standard deviation within the window"
             + ("; short runs at this level: fewer than 2 whole cycles per run" if short else ""))
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     path = out / f"bed_height_{scene_name}.png"
@@ -249,17 +155,16 @@ def bed_figure(scene_name: str, rows: pd.DataFrame, st: Stamp, out: Path) -> Pat
 def cost_error_figure(frames: dict[str, pd.DataFrame], st: Stamp, out: Path) -> Path:
     """CPU s per simulated s against |discharge rate - Beverloo| / Beverloo, log-log, one
     point per scene, engine and level (the scene's own case, not user variants)."""
-    plt = _plt()
+    plt = pyplot()
     from matplotlib.ticker import FuncFormatter, LogLocator
 
     fig, ax = plt.subplots(figsize=(8.6, 5.0))
-    markers = {"continuum": "o", "dem": "s"}
     colors = plt.get_cmap("tab10")
     scenes = sorted({s for f in frames.values() for s in f.scene.unique()})
     shown: list[tuple[int, str]] = []
     all_x, all_y = [], []
     for si, scene in enumerate(scenes):
-        for engine in ("continuum", "dem"):
+        for engine in engines.models():
             xs, ys = [], []
             for level, frame in frames.items():
                 g = frame[(frame.scene == scene) & (frame.engine == engine)
@@ -275,7 +180,7 @@ def cost_error_figure(frames: dict[str, pd.DataFrame], st: Stamp, out: Path) -> 
                     continue
                 xs.append(x), ys.append(y), all_x.append(x), all_y.append(y)
                 face = "none" if level == "smoke" else colors(si)
-                ax.plot(x, y, marker=markers[engine], ms=10, mfc=face, mec=colors(si), mew=2,
+                ax.plot(x, y, marker=engines.get(engine).marker, ms=10, mfc=face, mec=colors(si), mew=2,
                         ls="none")
                 ax.annotate(f"{engine} {level}", (x, y), textcoords="offset points",
                             xytext=(8, -3), fontsize=8, color="0.25")
@@ -285,8 +190,8 @@ def cost_error_figure(frames: dict[str, pd.DataFrame], st: Stamp, out: Path) -> 
                 ax.plot(xs, ys, color=colors(si), lw=0.8, alpha=0.6)
     for si, scene in shown:
         ax.plot([], [], color=colors(si), lw=6, label=scene)
-    ax.plot([], [], "o", color="0.3", mfc="none", mew=2, ms=9, label="continuum")
-    ax.plot([], [], "s", color="0.3", mfc="none", mew=2, ms=9, label="DEM")
+    for engine in engines.models():
+        ax.plot([], [], engines.get(engine).marker, color="0.3", mfc="none", mew=2, ms=9, label=engine)
     ax.plot([], [], "o", color="0.3", mfc="0.3", ms=9, label="filled: standard or finer\nhollow: smoke")
     if shown:
         ax.set_xscale("log")
@@ -305,7 +210,7 @@ def cost_error_figure(frames: dict[str, pd.DataFrame], st: Stamp, out: Path) -> 
     ax.set_xlabel("cost: CPU seconds per simulated second")
     ax.set_ylabel("error: |rate − Beverloo| / Beverloo [%]")
     ax.set_title("Cost against error of the discharge rate (Eq 39 against Beverloo)", fontsize=11)
-    _footer(fig, f"levels {', '.join(frames)} | commit {st.commit} | {st.date}")
+    footer(fig, f"levels {', '.join(frames)} | commit {st.commit} | {st.date}")
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     path = out / "cost_vs_error.png"
     fig.savefig(path)
@@ -314,18 +219,18 @@ def cost_error_figure(frames: dict[str, pd.DataFrame], st: Stamp, out: Path) -> 
 
 
 def eq41_figure(fit: dict, st: Stamp, out: Path) -> Path:
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     f, m = np.array(fit["frequencies"]), np.array(fit["rates"])
     ff = np.linspace(max(1e-3, f.min() * 0.8), f.max() * 1.2, 200)
-    ax.plot(f, 1000 * m, "o", color=ENGINE_COLOR.get(fit["engine"], "k"), label="Eq 39 rates")
+    ax.plot(f, 1000 * m, "o", color=engines.get(fit["engine"]).color, label="Eq 39 rates")
     ax.plot(ff, 1000 * metrics.eq41(ff, fit["fit"].a, fit["fit"].b, fit["fit"].c), "-", color="0.3",
             label=str(fit["fit"]).split(" (")[0])
     ax.set_xlabel("vibration frequency f [Hz]")
     ax.set_ylabel("maximum mass flow [g/s]")
     ax.set_title(f"{fit['scene']} {fit['engine']} {fit['vibration_model']}: Eq 41 fit", fontsize=10)
     ax.legend(fontsize=8)
-    _footer(fig, str(st))
+    footer(fig, str(st))
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     path = out / f"eq41_{fit['scene']}_{fit['engine']}_{fit['vibration_model'] or 'none'}.png".replace(" ", "_")
     fig.savefig(path)
@@ -415,57 +320,6 @@ def cost_table(frame: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def markdown_table(frame: pd.DataFrame) -> str:
-    cols = list(frame.columns)
-
-    def cell(v):
-        return str(v).replace("|", "\\|").replace("\n", " ")
-    lines = ["| " + " | ".join(cols) + " |", "|" + "|".join("---" for _ in cols) + "|"]
-    lines += ["| " + " | ".join(cell(v) for v in row) + " |" for row in frame.itertuples(index=False)]
-    return "\n".join(lines)
-
-
-def html_page_start(title: str, heading: str, stamp: str, lead: str) -> list[str]:
-    """The opening lines of a report page: head with the CSS, heading, stamp, lead line."""
-    return [f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}"
-            f"</title><style>{CSS}</style></head><body>",
-            f"<h1>{html.escape(heading)}</h1>",
-            f"<p class='stamp'>{html.escape(stamp)}</p>",
-            f"<p>{html.escape(lead)}</p>"]
-
-
-def html_gallery(figures, folder: str) -> str:
-    """The Figures section: (title, PNG path) pairs, images under `folder`/."""
-    items = "".join(f"<figure><img src='{folder}/{p.name}' alt='{html.escape(t)}'><figcaption>"
-                    f"{html.escape(t)}</figcaption></figure>" for t, p in figures)
-    return f"<h2>Figures</h2><div class='figs'>{items}</div>"
-
-
-def html_table(frame: pd.DataFrame, caption: str) -> str:
-    out = [f"<table><caption>{html.escape(caption)}</caption><thead><tr>"]
-    out += [f"<th>{html.escape(str(c))}</th>" for c in frame.columns]
-    out.append("</tr></thead><tbody>")
-    for row in frame.itertuples(index=False):
-        status = str(getattr(row, "status", "complete")) if "status" in frame.columns else "complete"
-        cls = "ok" if status == "complete" else "bad"
-        out.append(f'<tr class="{cls}">' + "".join(f"<td>{html.escape(str(v))}</td>" for v in row) + "</tr>")
-    out.append("</tbody></table>")
-    return "".join(out)
-
-
-CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;margin:24px;color:#222;max-width:1500px}
-h1{margin-bottom:0} .stamp{color:#555;margin-top:4px}
-table{border-collapse:collapse;font-size:12.5px;margin:10px 0 24px}
-caption{text-align:left;color:#555;padding:4px 0;font-size:12px}
-th,td{border:1px solid #ddd;padding:3px 6px;text-align:left;vertical-align:top}
-th{background:#f2f4f7;position:sticky;top:0}
-tr.bad td{background:#fdecea} tr.ok td:nth-child(4){color:#1a7f37}
-.figs{display:flex;flex-wrap:wrap;gap:12px} .figs img{width:640px;border:1px solid #eee}
-.fail{color:#b42318} code{background:#f5f5f5;padding:0 3px}
-"""
-
-
 # ----------------------------------------------------------------------------- report
 def _reference_notes(frame: pd.DataFrame) -> list[str]:
     notes = []
@@ -499,6 +353,11 @@ def stability_table(root: Path = RESULTS, out: Path = REPORTS) -> pd.DataFrame |
     return None
 
 
+_OTHERS_NOTE = ("Runs at this level that the scene files do not ask for: the studies' runs "
+                "(`powderbench closures`, `powderbench orifice`) and `powderbench run --set` "
+                "variants. They are left out of the cost ratios, thresholds and figures above.")
+
+
 def write_report(level: str, scenes: list[str] | None = None, job_failures: dict | None = None,
                  compare_status: dict | None = None, root: Path = RESULTS,
                  out: Path = REPORTS) -> list[Path]:
@@ -514,8 +373,10 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
     csv = out / "summary.csv"
     frame.to_csv(csv, index=False)
 
+    # the scenes' own cases lead; studies' and --set runs at the same level follow apart
+    own = frame.get("own", pd.Series(True, index=frame.index)).fillna(True).astype(bool)
     figures: list[tuple[str, Path]] = []
-    for scene_name, rows in frame.groupby("scene", sort=False):
+    for scene_name, rows in frame[own].groupby("scene", sort=False):
         scene = scene_of(scene_name)
         if scene is None:
             continue
@@ -535,11 +396,16 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
     for fit in fits:
         figures.append((f"Eq 41 fit {fit['scene']} {fit['engine']}", eq41_figure(fit, st, figs_dir)))
 
-    table = display_table(frame)
+    table = display_table(frame[own & (frame.status != engines.NOT_APPLICABLE)])
+    others = display_table(frame[~own])
     costs = cost_table(frame)
-    bad = frame[frame.status != STATUS_OK]
-    counts = frame.status.value_counts().to_dict()
-    status_line = ", ".join(f"{n} {s}" for s, n in counts.items())
+    unfit = frame[(frame.status == engines.NOT_APPLICABLE) & own]
+    bad = frame[~frame.status.isin([STATUS_OK, engines.NOT_APPLICABLE]) & own]
+    counts = frame[own].status.value_counts().to_dict()
+    n_others = int((~own).sum())
+    status_line = ", ".join(f"{n} {s}" for s, n in counts.items()) + (
+        f"; {n_others} other run{'s' if n_others != 1 else ''} at this level (studies, --set)"
+        if n_others else "")
     notes = _reference_notes(frame)
     bed_rules = sorted({r for r in frame.get("bed_rule", pd.Series(dtype=str)).dropna() if r})
     eq41_lines = [f"{f['scene']} {f['engine']} {f['vibration_model']}: {f['fit']}" for f in fits] or [
@@ -577,7 +443,14 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
         md += [f"- **{r.scene} {r.engine}{' ' + r.variant if r.variant else ''}: {r.status}** — {r.message}"
                for _, r in bad.iterrows()]
         md.append("")
-    md += ["## Summary", "", f"_{st}; every column in SI in summary.csv_", "", markdown_table(table), "",
+    if not unfit.empty:
+        md += ["## Not applicable", ""]
+        md += [f"- {r.scene} {r.engine}: {r.message}" for _, r in unfit.iterrows()]
+        md.append("")
+    md += ["## Summary", "", f"_{st}; every column in SI in summary.csv_", "", markdown_table(table), ""]
+    if not others.empty:
+        md += ["## Other runs at this level", "", _OTHERS_NOTE, "", markdown_table(others), ""]
+    md += [
            "## Cost, DEM against continuum", "", f"_{st}_", "", markdown_table(costs), "",
            "## References", ""] + [f"- {n}" for n in notes] + [
            f"- Paper (section 4, wavy duct): {', '.join(f'{k}: {v:.2g}' for k, v in references.PAPER_CONTINUUM_COST.items())}"
@@ -603,9 +476,17 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
         h += [f"<li class='fail'><b>{html.escape(f'{r.scene} {r.engine} {r.variant}'.strip())}: "
               f"{html.escape(r.status)}</b> — {html.escape(str(r.message))}</li>" for _, r in bad.iterrows()]
         h.append("</ul>")
+    if not unfit.empty:
+        h.append("<h2>Not applicable</h2><ul>")
+        h += [f"<li>{html.escape(f'{r.scene} {r.engine}')}: {html.escape(str(r.message))}</li>"
+              for _, r in unfit.iterrows()]
+        h.append("</ul>")
     h.append(html_gallery(figures, "figures"))
     h.append("<h2>Summary</h2>")
     h.append(html_table(table, f"{st}; every column in SI in summary.csv"))
+    if not others.empty:
+        h.append("<h2>Other runs at this level</h2>")
+        h.append(html_table(others, _OTHERS_NOTE))
     h.append("<h2>Cost, DEM against continuum</h2>")
     h.append(html_table(costs, str(st)))
     h.append("<h2>References</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")

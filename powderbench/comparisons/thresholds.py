@@ -18,15 +18,15 @@ Metrics (all exist at smoke, where a hopper has rarely drained enough for Eq 39)
 - steps              time steps; simulated_s: the simulated time reached.
 Costs (wall, CPU, memory) are not thresholded: they depend on the machine and its load.
 
-Tolerances: both engines are deterministic on one machine (the same binary, inputs and
-rank count give the same numbers), so the bands only have to absorb a different CPU or
-libm changing rounding, which granular flow amplifies over a run: 3% for the continuum's
-flow metrics and 2% for its bed heights; 5% (flow) and 3% (bed) for the DEM, whose
-particle collisions amplify rounding faster; every band stays below the 10% a real change
-in the discharge rate would move them, and tests/compare proves such a change is caught.
-Absolute floors keep near-zero values (nothing drained yet) from demanding exact zeros:
-1e-5 of the fill for the continuum, two particles' worth for the DEM. Steps: 5% for the
-continuum (adaptive Courant-limited step), 2% for the DEM (fixed step, fill length varies).
+Tolerances are each engine's own (Engine.tolerances, absolute_tolerance): the engines are
+deterministic on one machine (the same binary, inputs and rank count give the same
+numbers), so the bands only have to absorb a different CPU or libm changing rounding,
+which granular flow amplifies over a run: 3% for the continuum's flow metrics and 2% for
+its bed heights; 5% (flow) and 3% (bed) for the DEM; every band stays below the 10% a real
+change in the discharge rate would move them, and tests/compare proves such a change is
+caught. Absolute floors keep near-zero values (nothing drained yet) from demanding exact
+zeros: 1e-5 of the fill for the continuum, two particles' worth for the DEM. The analytic
+engine's closed-form numbers get floating-point bands.
 """
 from __future__ import annotations
 
@@ -40,6 +40,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from .. import engines
+from ..engines import MASS_BALANCE_LIMIT
 from ..paths import REPO, RESULTS
 from ..runs import provenance
 from ..scenes import shipped_scenes
@@ -47,19 +49,10 @@ from . import collect
 
 LEVEL = "smoke"
 THRESHOLDS = REPO / "tests" / "compare" / "thresholds_smoke.toml"
-MASS_BALANCE_LIMIT = 1e-3
 
-#: metric -> engine -> (relative tolerance, kind); absolute floors in _abs_tol
-RULES = {
-    "drained_fraction": {"continuum": (0.03, "band"), "dem": (0.05, "band")},
-    "rate_kg_s": {"continuum": (0.03, "band"), "dem": (0.05, "band")},
-    "bed_mean_m": {"continuum": (0.02, "band"), "dem": (0.03, "band")},
-    "bed_median_m": {"continuum": (0.02, "band"), "dem": (0.03, "band")},
-    "mass_balance_error": {"continuum": (0.0, "max"), "dem": (0.0, "max")},
-    "size": {"continuum": (0.0, "band"), "dem": (0.0, "band")},
-    "steps": {"continuum": (0.05, "band"), "dem": (0.02, "band")},
-    "simulated_s": {"continuum": (1e-4, "band"), "dem": (1e-3, "band")},
-}
+#: the thresholded metrics; each engine's tolerances are its Engine.tolerances
+METRICS = ("drained_fraction", "rate_kg_s", "bed_mean_m", "bed_median_m", "mass_balance_error",
+           "size", "steps", "simulated_s")
 WHY = {
     "drained_fraction": "share of the fill out of the hopper at the end of the smoke run; moves with the discharge rate",
     "rate_kg_s": "Eq 39 pseudo-steady discharge rate",
@@ -114,19 +107,6 @@ class Check:
         return (self.value - t.expected) / abs(t.expected)
 
 
-def _abs_tol(metric: str, engine: str, row: dict) -> float:
-    if metric == "drained_fraction":
-        if engine == "dem":
-            n = row.get("particles")
-            return 2.0 / n if n and math.isfinite(n) and n > 0 else 1e-3
-        return 1e-5
-    if metric == "rate_kg_s":
-        return 0.0
-    if metric == "steps" and engine == "dem":
-        return 1.0
-    return 0.0
-
-
 def _value(metric: str, row: dict) -> float:
     v = row.get(ROW_COLUMN.get(metric, metric))
     try:
@@ -138,7 +118,7 @@ def _value(metric: str, row: dict) -> float:
 def metrics_of(row: dict) -> dict[str, float]:
     """The thresholded metrics a complete smoke run has (NaN ones are left out)."""
     out = {}
-    for metric in RULES:
+    for metric in METRICS:
         v = _value(metric, row)
         if math.isfinite(v):
             out[metric] = v
@@ -175,15 +155,17 @@ def baseline(root: Path = RESULTS, scenes: list[str] | None = None) -> tuple[lis
 
 def thresholds_from(row: dict, source: str) -> list[Threshold]:
     """The thresholds a complete run's summary row sets (its values as the expected ones,
-    with RULES' tolerances and the absolute floors)."""
-    engine = row["engine"]
+    with the engine's tolerances and absolute floors)."""
+    engine = engines.get(row["engine"])
     out = []
     for metric, value in metrics_of(row).items():
-        rel, kind = RULES[metric][engine]
+        if metric not in engine.tolerances:
+            continue
+        rel, kind = engine.tolerances[metric]
         expected = MASS_BALANCE_LIMIT if kind == "max" else value
         why = WHY[metric] + (f"; baseline value {value:.3g}" if kind == "max" else "")
-        out.append(Threshold(row["scene"], engine, row["variant"], metric, expected, rel,
-                             _abs_tol(metric, engine, row), kind, source, why))
+        out.append(Threshold(row["scene"], engine.name, row["variant"], metric, expected, rel,
+                             engine.absolute_tolerance(metric, row), kind, source, why))
     return out
 
 

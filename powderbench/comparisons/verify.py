@@ -2,9 +2,9 @@
 
 The archived run is made again, from the code checked out now, into a temporary results
 root (results_under: no archived run can be reused there, and results/ is untouched), and
-every metric the smoke thresholds cover (thresholds.RULES: drained fraction, Eq 39 rate,
+every metric the smoke thresholds cover (thresholds.METRICS: drained fraction, Eq 39 rate,
 bed heights, mass balance, size, steps, simulated time) is compared with the archived
-run's value within those thresholds' tolerances. The archived run must be current (its
+run's value within the engine's smoke tolerances. The archived run must be current (its
 code and scene hashes those of the checkout): a stale one cannot be reproduced, only
 replaced. A scene with variants is run whole and each archived variant is compared.
 """
@@ -14,6 +14,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from .. import engines
 from ..runs import RunRecord, archive
 from ..runs.record import results_under
 from ..scenes import load_scene
@@ -37,7 +38,6 @@ def _row(directory: Path, scene: str, engine: str, level: str, variant: str | No
 
 def verify(scene_name: str, engine: str, level: str) -> list[Verdict]:
     """One Verdict per archived variant of (scene, engine, level)."""
-    from ..engines import engine as _engine
     base = archive.root() / scene_name / engine / level
     variants = ([None] if (base / "run.json").exists() else []) + archive.variants_in(base)
     if not variants:
@@ -50,9 +50,8 @@ def verify(scene_name: str, engine: str, level: str) -> list[Verdict]:
                                  f"archived run is stale ({why}): archive a new run instead"))
     if stale:
         return stale
-    run_scene, _ = _engine(engine)
     with tempfile.TemporaryDirectory(prefix="powderbench-verify-") as tmp, results_under(Path(tmp)):
-        run_scene(load_scene(scene_name), level, 1, force=True)
+        engines.get(engine).run(load_scene(scene_name), level, 1, force=True)
         return [compare(base / v if v else base, Path(tmp) / scene_name / engine / level / (v or ""),
                         scene_name, engine, level, v) for v in variants]
 

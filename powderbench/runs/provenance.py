@@ -25,7 +25,8 @@ SCHEMA_VERSION = 2
 #: engines share scenes/geometry/runs code, but neither includes the other's package, so
 #: a change to one engine marks only that engine's runs stale.
 ENGINE_PACKAGES = {"continuum": ("continuum", "scenes", "geometry", "runs"),
-                   "dem": ("dem", "geometry", "runs")}
+                   "dem": ("dem", "geometry", "runs"),
+                   "analytic": ("analytic", "scenes", "geometry", "runs")}
 #: files outside the Python packages that make a continuum result: the C++ user library,
 #: solver overlay and utilities (sources and wmake lists), and the scripts that build
 #: them and set the run environment
@@ -34,6 +35,8 @@ CONTINUUM_FILES = ("scripts/build-openfoam.sh", "scripts/openfoam-run-env.sh")
 #: modules of runs/ that describe, copy or stamp results and make none: left out of the
 #: hash so that archiving or stamping code changes never mark results stale
 NOT_RESULT_CODE = ("powderbench/runs/archive.py", "powderbench/runs/provenance.py",
+                   # how commands call and read an engine (powderbench/engines.py)
+                   "powderbench/continuum/engine.py", "powderbench/dem/engine.py",
                    # --set overrides make a Scene, and the scene hash sees what they made
                    "powderbench/scenes/overrides.py")
 #: the source files of a wmake tree: C++ and the wmake lists; wmake's generated folders
@@ -44,7 +47,8 @@ _GENERATED = ("lnInclude",)
 
 #: the Debian packages whose versions each engine's run records
 ENGINE_DEBIAN_PACKAGES = {"continuum": ("openfoam", "libopenfoam", "openmpi-bin"),
-                          "dem": ("liggghts", "openmpi-bin")}
+                          "dem": ("liggghts", "openmpi-bin"),
+                          "analytic": ()}
 
 
 def engine_sources(engine: str, repo: Path = REPO) -> list[Path]:

@@ -59,7 +59,7 @@ class Expect:
 @dataclass(frozen=True)
 class Case:
     id: str
-    engine: str                       # "continuum" or "dem"
+    engine: str                       # a name in powderbench.engines.ENGINES
     scene: str                        # a shipped scene
     what: str                         # the extreme, in words
     expect: Expect
@@ -67,7 +67,7 @@ class Case:
     #: engine settings that are not scene fields, "module.NAME": value, set for this case
     #: only (e.g. the continuum's Courant number); they are part of the case's hash
     knobs: dict = field(default_factory=dict)
-    dem_options: dict = field(default_factory=dict)   # DemOptions fields
+    options: dict = field(default_factory=dict)   # the engine's run options (Engine.run)
     fast: bool = False
     level: str = "smoke"
     #: a measured miss of the model, with where it is explained: reported as a known miss
@@ -183,15 +183,15 @@ CASES: tuple[Case, ...] = (
     # ------------------------------------------------------------------------ DEM
     Case("d_dt_at_limit", "dem", "conical_hopper",
          "time step at the stated limit, 0.3 Rayleigh times (allowed: at most 0.3)",
-         Expect("completes"), dem_options={"time_step_fraction": 0.3}, fast=True),
+         Expect("completes"), options={"time_step_fraction": 0.3}, fast=True),
     Case("d_dt_above_limit", "dem", "conical_hopper",
          "time step 0.31 Rayleigh times, above the stated 0.3",
-         Expect("refused", "of the Rayleigh time"), dem_options={"time_step_fraction": 0.31},
+         Expect("refused", "of the Rayleigh time"), options={"time_step_fraction": 0.31},
          fast=True),
     Case("d_insert_overlap", "dem", "conical_hopper",
          "insertion without the overlap check: particles inserted inside each other",
          Expect("warns", "inserted overlapping"),
-         dem_options={"insertion_overlap_check": False}),
+         options={"insertion_overlap_check": False}),
     Case("d_vib_period_short", "dem", "vibrated_bed",
          "10 kHz, 1 um: the period is 7 time steps of 0.2 T_R, under 20",
          Expect("warns", "under 20: the time step is refined"),

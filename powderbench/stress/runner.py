@@ -21,13 +21,12 @@ from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from .. import engines
 from ..paths import RESULTS
 from ..runs.record import RunRecord, children_cpu_s, results_under
 from .matrix import Case
 
 STRESS_ROOT = RESULTS / "stress"
-ALPHA_SLACK = 0.01           # issue 7: alpha <= alphaMax + 0.01
-MASS_BALANCE_LIMIT = 1e-3    # issue 7: continuum mass-balance error
 
 
 @dataclass
@@ -103,37 +102,9 @@ def matches(expect, observed: str, message: str, warnings: list[str],
 
 # --------------------------------------------------------------------- bounds
 def check_bounds(record: RunRecord, alpha_max: float) -> tuple[bool, str]:
-    """(within bounds, worst bound in words) from a run record, as issue 7 states them."""
-    problems, parts = [], []
-    if record.engine == "continuum":
-        b = record.extra.get("bounds") or {}
-        if not b:
-            return False, "no bounds recorded (the solver wrote no fieldMinMax)"
-        lo, hi = b.get("alpha_min", math.nan), b.get("alpha_max", math.nan)
-        tmin = b.get("theta_min", math.nan)
-        parts.append(f"alpha [{lo:.3g}, {hi:.4g}] (<= {alpha_max + ALPHA_SLACK:g})")
-        parts.append(f"Theta min {tmin:.3g}")
-        if b.get("nan_seen") or not all(map(math.isfinite, (lo, hi, tmin))):
-            problems.append("NaN/Inf")
-        if lo < 0 or hi > alpha_max + ALPHA_SLACK:
-            problems.append("alpha out of range")
-        if tmin < 0:
-            problems.append("Theta < 0")
-        err = record.mass_balance_error
-        parts.append(f"mass balance {err:.2g}" if err is not None else "mass balance ?")
-        if err is None or not math.isfinite(err) or err > MASS_BALANCE_LIMIT:
-            problems.append("mass balance")
-    else:
-        pb = record.extra.get("particle_balance") or {}
-        n = pb.get("max_abs_error_particles")
-        parts.append(f"particle balance error {n}" if n is not None else "particle balance ?")
-        if n != 0:
-            problems.append("particle balance")
-        ov = (record.extra.get("fill") or {}).get("max_overlap_diameters")
-        if ov is not None:
-            parts.append(f"settled overlap {ov:.2g} d")
-    text = ", ".join(parts) + (f"; OUT: {', '.join(problems)}" if problems else "")
-    return not problems, text
+    """(within bounds, worst bound in words) from a run record, as issue 7 states them:
+    each engine's own (Engine.bounds)."""
+    return engines.get(record.engine).bounds(record, alpha_max)
 
 
 # ---------------------------------------------------------------------- knobs
@@ -161,18 +132,15 @@ def _code_hash(engine: str) -> str:
     """The engine's own code hash and this package's (plus the --set parser), so a
     recorded observation is reused only while nothing that made it changed."""
     import hashlib
-    module = importlib.import_module({"continuum": "powderbench.continuum.runner",
-                                      "dem": "powderbench.dem.runner"}[engine])
-    h = hashlib.sha256(module.code_hash().encode())
+    h = hashlib.sha256(engines.code_hash(engine).encode())
     here = Path(__file__).resolve().parent
-    for path in sorted(here.glob("*.py")) + [here.parent / "cli.py"]:
+    for path in sorted(here.glob("*.py")) + [here.parent / "scenes" / "overrides.py"]:
         h.update(path.read_bytes())
     return h.hexdigest()[:16]
 
 
 # ------------------------------------------------------------------------ run
 def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Observed:
-    from ..engines import engine as _engine
     from ..scenes.overrides import apply_overrides
     from ..scenes import SceneError, load_scene
     directory = root / case.id
@@ -193,19 +161,16 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
     records: list[RunRecord] = []
     alpha_max = alpha_floor = math.nan
     try:
-        run_scene, refused = _engine(case.engine)
-        kwargs = {"variant": case.id}
-        if case.engine == "dem":
-            from ..dem.physics import DemOptions
-            kwargs["options"] = DemOptions(**case.dem_options)
+        engine = engines.get(case.engine)
+        refused = engine.RefusedScene
         with results_under(directory), knobs(case.knobs):
             scene, _ = apply_overrides(load_scene(case.scene),
                                        list(case.overrides))
             alpha_max = scene.powder.alpha_max
             alpha_floor = scene.powder.alpha_min_friction
             # a changed definition (e.g. a knob, which no scene hash sees) runs afresh
-            records = run_scene(scene, case.level, 1, force=force or _changed(directory, case),
-                                **kwargs)
+            records = engine.run(scene, case.level, 1, force=force or _changed(directory, case),
+                                 variant=case.id, options=case.options or None)
     except (SceneError, refused) as err:
         obs = Observed(**base, observed="refused", met=False, why="", message=str(err))
     except KeyboardInterrupt:

@@ -459,7 +459,7 @@ def recommendation(scene: Scene, key: str, points: list[Point], refs: dict,
         if c is None or c.verdict in ("asymptotic", "converged"):
             return ""
         return f" (its ladder is {c.verdict}: not a mesh- or reduction-converged error)"
-    from ..comparisons.report import seconds_text
+    from ..reporting import seconds_text
     ok = [p for p in points if math.isfinite(p.error) and math.isfinite(p.cpu_s)]
     if not ok:
         return (f"{scene.name}: no recommendation: no complete rung has both a {METRICS[key][0]} "
@@ -568,7 +568,6 @@ def projections(all_ladders: dict, fits: list[Fit], scenes=("hall_in625", "wavy_
     """The DEM cost at the real AM particle size of the Hall funnel and the duct, against
     the continuum's measured cost (CPU s per simulated s x operations.run_time_s) for the
     same scene: from the finest complete DEM rung (else the standard run)."""
-    from .sweep import read_provenance as prov
     out = []
     for name in scenes:
         try:

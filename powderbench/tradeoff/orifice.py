@@ -17,14 +17,17 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import OptimizeWarning, curve_fit
 
-from ..dem.checks import BEVERLOO_3D, BEVERLOO_SLOT
+from ..analytic.beverloo import BEVERLOO_3D, BEVERLOO_SLOT
+from .. import engines
 from ..paths import REPO, RESULTS
 from ..scenes import load_scene, scene_hash
-from ..scenes.overrides import apply_overrides, parse_value
+from ..scenes.overrides import apply_overrides
 from . import study_runs
 
+#: the competing engines (a reference engine has no ladder and no study runs)
+ENGINES = engines.models()
+
 STUDY_FILE = REPO / "studies" / "orifice.toml"
-ENGINES = ("continuum", "dem")
 
 
 @dataclass(frozen=True)

@@ -14,10 +14,10 @@ from pathlib import Path
 import pandas as pd
 
 from ..comparisons import collect
-from ..comparisons.report import (ENGINE_COLOR, _footer, _plt, html_gallery,
-                                  html_page_start, html_table, length_text,
-                                  markdown_table, rate_text, seconds_text, sig)
+from .. import engines
 from ..paths import REPO, REPORTS, RESULTS
+from ..reporting import (footer, html_gallery, html_page_start, html_table, length_text,
+                         markdown_table, pyplot, rate_text, seconds_text, sig)
 from . import analysis, c0_transfer, closures, orifice, snapshots
 from .analysis import METRICS, SceneTradeoff
 from .sweep import TRADEOFF_SCENES
@@ -82,9 +82,9 @@ C0_PROSE = (
 def _save(fig, stamp: str, path: Path, bottom: float) -> Path:
     """Lay out above the stamp footer, write the PNG and free the figure."""
     fig.tight_layout(rect=(0, bottom, 1, 1))
-    _footer(fig, stamp)
+    footer(fig, stamp)
     fig.savefig(path)
-    _plt().close(fig)
+    pyplot().close(fig)
     return path
 
 
@@ -189,7 +189,7 @@ def tradeoff_figure(st: SceneTradeoff, stamp: str, out: Path) -> Path | None:
     pts = [p for p in st.points if math.isfinite(p.error) and p.error > 0 and p.cpu_s > 0]
     if not pts:
         return None
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.2, 4.8))
     for engine in ("continuum", "dem"):
         mine = [p for p in pts if p.engine == engine]
@@ -197,7 +197,7 @@ def tradeoff_figure(st: SceneTradeoff, stamp: str, out: Path) -> Path | None:
             continue
         ref = st.refs.get(engine)
         ax.loglog([p.cpu_s for p in mine], [100 * p.error for p in mine], "o-",
-                  color=ENGINE_COLOR[engine], label=f"{engine} (vs {ref.name if ref else '–'})")
+                  color=engines.get(engine).color, label=f"{engine} (vs {ref.name if ref else '–'})")
         for p in mine:
             ax.annotate(p.level, (p.cpu_s, 100 * p.error), fontsize=7, xytext=(3, 3),
                         textcoords="offset points")
@@ -219,7 +219,7 @@ def tradeoff_figure(st: SceneTradeoff, stamp: str, out: Path) -> Path | None:
 
 
 def convergence_figure(st: SceneTradeoff, stamp: str, out: Path) -> Path | None:
-    plt = _plt()
+    plt = pyplot()
     key = st.key
     unit = analysis.metric_unit(st.scene, key)
     fig, axes = plt.subplots(1, len(st.ladders), figsize=(4.2 * max(1, len(st.ladders)), 3.8),
@@ -229,7 +229,7 @@ def convergence_figure(st: SceneTradeoff, stamp: str, out: Path) -> Path | None:
         ok = [r for r in lad.complete if math.isfinite(r.values.get(key, math.nan))]
         if ok:
             drawn = True
-            ax.semilogx([r.h for r in ok], [r.values[key] for r in ok], "o-", color=ENGINE_COLOR[engine])
+            ax.semilogx([r.h for r in ok], [r.values[key] for r in ok], "o-", color=engines.get(engine).color)
         c = lad.convergence.get(key)
         if c is not None and c.has_estimate:
             ax.axhline(c.extrapolated, color="0.3", ls="--", lw=1, label="Richardson")
@@ -251,7 +251,7 @@ def convergence_figure(st: SceneTradeoff, stamp: str, out: Path) -> Path | None:
 def scaling_figure(fits, stamp: str, out: Path) -> Path | None:
     if not fits:
         return None
-    plt = _plt()
+    plt = pyplot()
     names = ["cells", "particles", "diameter_m"]
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.9))
     for ax, name in zip(axes, names):
@@ -393,7 +393,7 @@ def write_report(scenes=TRADEOFF_SCENES, root: Path = RESULTS, out: Path = REPOR
                   f"_{stamp}_", "", ORIFICE_PROSE, "", markdown_table(openings_table), ""]
     pr, fr = projection_rows(projs), fit_rows(fits)
     timing = f" Ladders run in {wall_s / 60:.1f} min wall." if wall_s else ""
-    md = [f"# powderbench: cost against accuracy", "", f"_{stamp}_", "",
+    md = ["# powderbench: cost against accuracy", "", f"_{stamp}_", "",
           f"Scenes: {', '.join(s.scene.name for s in results)}.{timing}", "",
           "## Grid convergence (every ladder)", "", f"_{stamp}_", "",
           markdown_table(gci_table) if len(gci_table) else "no ladders", ""] + study_md + orifice_md + c0_md + scenes_md + [

@@ -14,10 +14,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .. import engines
 from ..scenes import Scene
 from ..scenes.schema import Level
 
-ENGINES = ("continuum", "dem")
+#: the competing engines (a reference engine has no ladder and no study runs)
+ENGINES = engines.models()
+
 #: mesh dimension of the continuum's meshes for the representative cell size h = (A/N)^(1/D):
 #: wedges and plane scenes are one cell deep, so 2 (the wavy duct, 3D, has no ladder)
 CONTINUUM_MESH_DIMENSION = 2

@@ -191,7 +191,7 @@ def sweep(scene_names, engines=ENGINES, jobs: int = 1, force: bool = False,
 
 # ------------------------------------------------------------------------ the child
 def _run_one(scene_name: str, engine: str, index: int, force: bool, np_ranks: int) -> int:
-    from ..cli import _engine
+    from ..engines import engine as _engine
     scene = load_scene(scene_name)
     rung = rungs(scene, engine)[index]
     run_scene, refused = _engine(engine)

@@ -97,9 +97,9 @@ def test_a_complete_run_out_of_bounds_is_observed_as_such():
 
 
 def test_knobs_are_set_for_the_case_and_restored():
-    import powderbench.stress.runner as mod
+    import powderbench.engines as mod
     before = mod.ALPHA_SLACK
-    with runner.knobs({"powderbench.stress.runner.ALPHA_SLACK": 0.5}):
+    with runner.knobs({"powderbench.engines.ALPHA_SLACK": 0.5}):
         assert mod.ALPHA_SLACK == 0.5
     assert mod.ALPHA_SLACK == before
     with pytest.raises(AttributeError, match="no NO_SUCH_SETTING"):

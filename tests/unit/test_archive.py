@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from powderbench import engines
 from powderbench.comparisons import collect, metrics
 from powderbench.continuum import runner as continuum_runner
 from powderbench.dem import runner as dem_runner
@@ -297,3 +298,37 @@ def test_a_ladder_rung_is_read_from_the_archive_with_its_commit(tmp_path):
         _put(stored, _stamped(level=rung.level_name, scene_hash="other", commit="abc1234"))
         got = analysis.read_rung(rung, results)
         assert got.status == "stale" and "scene changed" in got.message
+
+
+def test_every_run_a_scene_asks_for_is_listed_missing_until_made(tmp_path):
+    """A scene's own variants (the runner's names, engines.variant_names) that neither
+    results/ nor the archive holds are 'missing' runs; a study's run at the same level does
+    not stand in for them."""
+    results, stored = tmp_path / "results", tmp_path / "benchmarks"
+    bed = load_scene("vibrated_bed")
+    asked = engines.variant_names("dem", bed)
+    assert asked == ["frequency_Hz_20.1", "frequency_Hz_25", "frequency_Hz_30", "frequency_Hz_37.1"]
+    _put(results, _stamped(scene="vibrated_bed", scene_hash=scene_hash(bed), variant=asked[0]))
+    _put(stored, _stamped(scene="vibrated_bed", scene_hash=scene_hash(bed),
+                          variant="frequency_Hz_37.1+dem_diameter_scale_2"))
+    with archive.archive_under(stored):
+        runs = [r for r in collect.find_runs("smoke", ["vibrated_bed"], results) if r.engine == "dem"]
+    status = {r.variant: r.status for r in runs}
+    assert status == {asked[0]: "complete", asked[1]: "missing", asked[2]: "missing",
+                      asked[3]: "missing", "frequency_Hz_37.1+dem_diameter_scale_2": "complete"}
+    assert len(engines.variant_names("continuum", bed)) == 8   # 4 frequencies x 2 representations
+
+
+def test_report_keeps_study_runs_out_of_the_scene_table(tmp_path):
+    from powderbench.comparisons import report
+    results, stored = tmp_path / "results", tmp_path / "benchmarks"
+    _put(results, _stamped())
+    _put(results, _stamped(variant="orifice_radius_m_0.009"))
+    with archive.archive_under(stored):
+        report.write_report("smoke", [SCENE], root=results, out=tmp_path / "reports")
+    md = (tmp_path / "reports" / "report.md").read_text()
+    summary, others = md.split("## Other runs at this level")
+    others = others.split("## Cost")[0]
+    assert "orifice_radius_m_0.009" not in summary and "orifice_radius_m_0.009" in others
+    assert "1 other run at this level" in md
+    assert f"**{SCENE} continuum: missing**" in summary

@@ -1,0 +1,74 @@
+"""The continuum engine as every command sees it (powderbench.engines.Engine): how a scene
+is run through runner.py and how its run.json reads. It makes no result, so the engine
+code hash leaves it out (runs/provenance.py NOT_RESULT_CODE)."""
+from __future__ import annotations
+
+import math
+
+from ..engines import ALPHA_SLACK, Engine
+from ..runs.record import RunRecord
+from ..scenes import Scene
+from . import runner
+
+
+class ContinuumEngine(Engine):
+    name = "continuum"
+    size_unit = "cells"
+    throughput_unit = "cell-steps/CPU s"
+    color, marker = "#1f77b4", "o"
+    RefusedScene = runner.RefusedScene
+    # 3% flow, 2% bed: the same binary and inputs give the same numbers; the bands absorb a
+    # different CPU or libm, which granular flow amplifies. Steps: adaptive Courant step.
+    tolerances = {"drained_fraction": (0.03, "band"), "rate_kg_s": (0.03, "band"),
+                  "bed_mean_m": (0.02, "band"), "bed_median_m": (0.02, "band"),
+                  "mass_balance_error": (0.0, "max"), "size": (0.0, "band"),
+                  "steps": (0.05, "band"), "simulated_s": (1e-4, "band")}
+
+    def absolute_tolerance(self, metric: str, row: dict) -> float:
+        return 1e-5 if metric == "drained_fraction" else 0.0
+
+    def run(self, scene, level, np_ranks=1, *, force=False, variant=None, options=None):
+        if options:
+            raise self.RefusedScene(f"options {', '.join(sorted(options))}: the continuum "
+                                    "engine takes none (set the scene's fields with --set)")
+        return runner.run_scene(scene, level, np_ranks, force=force, variant=variant)
+
+    def variants(self, scene: Scene) -> list[str]:
+        return [v.name or "" for v in runner.variants(scene)]
+
+    def code_hash(self) -> str:
+        return runner.code_hash()
+
+    def bounds(self, record: RunRecord, alpha_max: float) -> tuple[bool, str]:
+        b = record.extra.get("bounds") or {}
+        if not b:
+            return False, "no bounds recorded (the solver wrote no fieldMinMax)"
+        problems = []
+        lo, hi = b.get("alpha_min", math.nan), b.get("alpha_max", math.nan)
+        tmin = b.get("theta_min", math.nan)
+        parts = [f"alpha [{lo:.3g}, {hi:.4g}] (<= {alpha_max + ALPHA_SLACK:g})", f"Theta min {tmin:.3g}"]
+        if b.get("nan_seen") or not all(map(math.isfinite, (lo, hi, tmin))):
+            problems.append("NaN/Inf")
+        if lo < 0 or hi > alpha_max + ALPHA_SLACK:
+            problems.append("alpha out of range")
+        if tmin < 0:
+            problems.append("Theta < 0")
+        mass_ok, mass_text = super().bounds(record, alpha_max)
+        parts.append(mass_text.split("; OUT")[0])
+        if not mass_ok:
+            problems.append("mass balance")
+        return not problems, ", ".join(parts) + (f"; OUT: {', '.join(problems)}" if problems else "")
+
+    def size(self, record: RunRecord) -> float:
+        return float(record.cells) if record.cells else math.nan
+
+    def throughput(self, record: RunRecord) -> float:
+        if record.cells and record.cpu_s > 0:
+            return record.cells * record.steps / record.cpu_s
+        return math.nan
+
+    def vibration_model(self, record: RunRecord, frequency_Hz) -> str:
+        return record.extra.get("vibration_model") or ""
+
+
+ENGINE = ContinuumEngine()

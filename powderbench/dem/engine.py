@@ -1,0 +1,95 @@
+"""The DEM engine as every command sees it (powderbench.engines.Engine): how a scene is
+run through runner.py and how its run.json reads (the periodic slab, the reduced fill, the
+full-size projection). It makes no result, so the engine code hash leaves it out
+(runs/provenance.py NOT_RESULT_CODE)."""
+from __future__ import annotations
+
+import math
+
+from ..engines import Engine
+from ..runs.record import RunRecord
+from ..scenes import Scene
+from . import runner
+from .physics import DemOptions
+
+
+class DemEngine(Engine):
+    name = "dem"
+    size_unit = "particles"
+    throughput_unit = "particle-steps/CPU s"
+    color, marker = "#d62728", "s"
+    options = {"dt_fraction": "time step as a fraction of the Rayleigh time (default 0.2)"}
+    RefusedScene = runner.RefusedScene
+    # 5% flow, 3% bed: collisions amplify rounding faster than the continuum; steps: a
+    # fixed step, the fill's length varies
+    tolerances = {"drained_fraction": (0.05, "band"), "rate_kg_s": (0.05, "band"),
+                  "bed_mean_m": (0.03, "band"), "bed_median_m": (0.03, "band"),
+                  "mass_balance_error": (0.0, "max"), "size": (0.0, "band"),
+                  "steps": (0.02, "band"), "simulated_s": (1e-3, "band")}
+
+    def absolute_tolerance(self, metric: str, row: dict) -> float:
+        if metric == "drained_fraction":     # two particles' worth
+            n = row.get("particles")
+            return 2.0 / n if n and math.isfinite(n) and n > 0 else 1e-3
+        return 1.0 if metric == "steps" else 0.0
+
+    def run(self, scene, level, np_ranks=1, *, force=False, variant=None, options=None):
+        """`options`: DemOptions fields, or the command line's names for them."""
+        aliases = {"dt_fraction": "time_step_fraction"}
+        opts = {aliases.get(k, k): v for k, v in (options or {}).items()}
+        fields = set(DemOptions.__dataclass_fields__)
+        unknown = sorted(set(opts) - fields)
+        if unknown:
+            raise self.RefusedScene(f"options {', '.join(unknown)}: the DEM engine takes "
+                                    f"{', '.join(sorted(fields))}")
+        dem_options = DemOptions(**opts)
+        return runner.run_scene(scene, level, np_ranks, force=force, variant=variant,
+                                options=dem_options)
+
+    def variants(self, scene: Scene) -> list[str]:
+        return [name or "" for name, _ in runner.variants(scene)]
+
+    def code_hash(self) -> str:
+        return runner.code_hash()
+
+    @staticmethod
+    def _facts(record: RunRecord) -> dict:
+        return record.extra.get("dem", {}) or {}
+
+    def bounds(self, record: RunRecord, alpha_max: float) -> tuple[bool, str]:
+        pb = record.extra.get("particle_balance") or {}
+        n = pb.get("max_abs_error_particles")
+        parts = [f"particle balance error {n}" if n is not None else "particle balance ?"]
+        ov = (record.extra.get("fill") or {}).get("max_overlap_diameters")
+        if ov is not None:
+            parts.append(f"settled overlap {ov:.2g} d")
+        return n == 0, ", ".join(parts) + ("" if n == 0 else "; OUT: particle balance")
+
+    def size(self, record: RunRecord) -> float:
+        return float(record.particles) if record.particles else math.nan
+
+    def throughput(self, record: RunRecord) -> float:
+        measured = record.extra.get("particle_steps_per_cpu_s")
+        if measured and measured > 0:
+            return float(measured)
+        if record.particles and record.cpu_s > 0:
+            return record.particles * record.steps / record.cpu_s
+        return math.nan
+
+    def depth_m(self, record: RunRecord, scene: Scene) -> float:
+        return self._facts(record).get("slab_depth_m") or super().depth_m(record, scene)
+
+    def fill_fraction(self, record: RunRecord) -> float:
+        reductions = {r.get("name"): r.get("factor") for r in self._facts(record).get("reductions", [])}
+        return reductions.get("smaller fill", 1.0) or 1.0
+
+    def vibration_model(self, record: RunRecord, frequency_Hz) -> str:
+        return "moving wall" if frequency_Hz else ""
+
+    def full_run(self, record: RunRecord, scene: Scene) -> tuple[float, str]:
+        projection = record.extra.get("full_size_projection") or {}
+        cpu = projection.get("cpu_s")
+        return (float(cpu) if cpu is not None else math.nan), projection.get("rule", "")
+
+
+ENGINE = DemEngine()
