@@ -146,7 +146,9 @@ def baseline(root: Path = RESULTS, scenes: list[str] | None = None) -> tuple[lis
         if row["status"] != "complete":
             skipped.append(f"{where}: {row['status']}, not complete ({row.get('message', '')})")
             continue
-        source = (f"results/{where}/run.json, {row.get('engine_version', '')}, code {row.get('code_hash', '')}, "
+        # the checkout's own path is machine-specific: sources name paths inside the repo
+        version = str(row.get("engine_version", "")).replace(f"{REPO}/", "")
+        source = (f"results/{where}/run.json, {version}, code {row.get('code_hash', '')}, "
                   f"{row.get('mpi_ranks', 1)} rank(s), run {row.get('written', '')}; rebaselined at commit "
                   f"{st.commit} on {st.date}, {cpu_model()}")
         out += thresholds_from(row, source)

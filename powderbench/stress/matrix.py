@@ -11,7 +11,9 @@ as `powderbench run --set`, so a case can be rerun by hand), optional engine kno
 - "refused":   nothing runs; the refusal message contains `fragment`;
 - "stops":     the run stops (status failed) with a message containing `fragment`;
 - "rests":     completes within bounds, and the settled bed's largest particle speed at
-               the end (stress/rest.py) is below `speed_limit_m_s`.
+               the end (stress/rest.py) is below `speed_limit_m_s`;
+- "not applicable": the engine has no valid model of the case, and says so with a reason
+               containing `fragment` (nothing runs, and it is neither refused nor failed).
 
 A case may carry `known`: a miss of the model that is measured and explained elsewhere
 (the README, the models document); it is shown as a known miss and
@@ -28,7 +30,7 @@ import hashlib
 import json
 from dataclasses import asdict, dataclass, field
 
-OUTCOMES = ("completes", "warns", "refused", "stops", "rests")
+OUTCOMES = ("completes", "warns", "refused", "stops", "rests", "not applicable")
 
 #: Inconel 625 in the scenes: rho_s = 8501.2 kg/m3 against air at 1.2 kg/m3
 _INCONEL_DIFFERENCE = 8501.2 - 1.2
@@ -204,6 +206,17 @@ CASES: tuple[Case, ...] = (
          "duct gap 1 mm = 2.9 DEM diameters (dem_diameter_scale 10)",
          Expect("warns", "jamming is expected"), ("levels.smoke.dem_diameter_scale=10",),
          fast=True),
+    # -------------------------------------------------------------------- analytic
+    Case("a_orifice_at_kd", "analytic", "conical_hopper",
+         "orifice diameter 4.5 mm = k d: Beverloo's free opening D - k d is zero",
+         Expect("not applicable", "the law gives no flow"), ("geometry.orifice_radius_m=0.00225",),
+         fast=True),
+    Case("a_powder_0.1mm", "analytic", "conical_hopper",
+         "0.1 mm beads, under the 0.4 mm the law is stated for",
+         Expect("not applicable", "air drag and cohesion"), ("powder.mean_diameter_m=1e-4",),
+         fast=True),
+    Case("a_no_orifice", "analytic", "vibrated_bed", "a closed box: no orifice to discharge through",
+         Expect("not applicable", "discharge rate"), fast=True),
 )
 
 

@@ -36,7 +36,7 @@ class Observed:
     scene: str
     what: str
     expected: str
-    observed: str                 # refused | completes | stops | out of bounds | crashed | interrupted
+    observed: str                 # refused | completes | stops | out of bounds | crashed | interrupted | not applicable
     met: bool
     why: str                      # why the expectation is (not) met
     message: str = ""
@@ -83,7 +83,8 @@ def matches(expect, observed: str, message: str, warnings: list[str],
     """Does what happened meet the written expectation? (met, why)."""
     frag = expect.fragment.lower()
     want = {"completes": "completes", "warns": "completes", "refused": "refused",
-            "stops": "stops", "rests": "completes"}[expect.outcome]
+            "stops": "stops", "rests": "completes",
+            engines.NOT_APPLICABLE: engines.NOT_APPLICABLE}[expect.outcome]
     if observed != want:
         return False, f"expected {expect.text()}, observed {observed}"
     if expect.outcome == "rests":
@@ -95,7 +96,7 @@ def matches(expect, observed: str, message: str, warnings: list[str],
         return True, f"as expected: bed speed {1e3 * bed_speed_m_s:.3g} mm/s"
     if expect.outcome == "warns" and frag not in " ".join(warnings + [message]).lower():
         return False, f"completed, but no warning contains \"{expect.fragment}\""
-    if expect.outcome in ("refused", "stops") and frag not in message.lower():
+    if expect.outcome in ("refused", "stops", engines.NOT_APPLICABLE) and frag not in message.lower():
         return False, f"{observed}, but the message lacks \"{expect.fragment}\""
     return True, f"as expected: {expect.text()}"
 
@@ -150,7 +151,7 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
             old = Observed.read(directory)
             # refusals and crashes cost nothing to repeat: only runs are reused
             if old.case_hash == case.hash() and old.code_hash == code and \
-                    old.observed not in ("interrupted", "refused", "crashed"):
+                    old.observed not in ("interrupted", "refused", "crashed", engines.NOT_APPLICABLE):
                 old.what, old.known = case.what, case.known
                 return old
         except (ValueError, TypeError):
@@ -160,9 +161,9 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
     wall0, cpu0 = time.monotonic(), children_cpu_s()
     records: list[RunRecord] = []
     alpha_max = alpha_floor = math.nan
+    engine = engines.get(case.engine)
+    refused = engine.RefusedScene
     try:
-        engine = engines.get(case.engine)
-        refused = engine.RefusedScene
         with results_under(directory), knobs(case.knobs):
             scene, _ = apply_overrides(load_scene(case.scene),
                                        list(case.overrides))
@@ -173,6 +174,8 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
                                  variant=case.id, options=case.options or None)
     except (SceneError, refused) as err:
         obs = Observed(**base, observed="refused", met=False, why="", message=str(err))
+    except engines.NotApplicable as why:
+        obs = Observed(**base, observed=engines.NOT_APPLICABLE, met=False, why="", message=str(why))
     except KeyboardInterrupt:
         Observed(**base, observed="interrupted", met=False, why="interrupted by the user").write(directory)
         raise

@@ -13,6 +13,7 @@ import sys
 import pandas as pd
 import pytest
 
+from powderbench import engines
 from powderbench.comparisons import thresholds as th
 from powderbench.paths import REPO, RESULTS
 from powderbench.scenes import shipped_scenes
@@ -22,10 +23,10 @@ SCENES = [p.stem for p in shipped_scenes()]
 
 @pytest.fixture(scope="module")
 def smoke_results():
-    """Every shipped scene at smoke through both engines (reused when still valid). A
+    """Every shipped scene at smoke through every engine (reused when still valid). A
     failing engine is not an error here: its thresholds then fail, naming the run."""
     out = {}
-    for engine in ("continuum", "dem"):
+    for engine in engines.NAMES:
         proc = subprocess.run([sys.executable, "-m", "powderbench.cli", "run", *SCENES,
                                "--engine", engine, "--level", "smoke"],
                               cwd=REPO, capture_output=True, text=True, timeout=1800)
@@ -37,6 +38,12 @@ def smoke_results():
 def committed():
     assert th.THRESHOLDS.exists(), f"{th.THRESHOLDS} missing: run `make rebaseline` and commit it"
     return th.load()
+
+
+def test_thresholds_name_no_path_of_the_machine_that_made_them(committed):
+    """The file is committed: a source names paths inside the repository only."""
+    text = th.THRESHOLDS.read_text()
+    assert str(REPO) not in text and "/work/" not in text and "/home/" not in text
 
 
 def test_thresholds_cover_every_scene_with_its_key_metrics(committed):

@@ -8,6 +8,7 @@ import math
 
 import pytest
 
+from powderbench import engines
 from powderbench.runs.record import RunRecord
 from powderbench.stress import matrix, runner, table
 from powderbench.stress.matrix import Case, Expect
@@ -110,7 +111,7 @@ def test_knobs_are_set_for_the_case_and_restored():
 def test_the_matrix_covers_issue_7_and_selects_by_id():
     ids = {c.id for c in matrix.CASES}
     assert len(ids) == len(matrix.CASES)
-    assert {c.engine for c in matrix.CASES} == {"continuum", "dem"}
+    assert {c.engine for c in matrix.CASES} == set(engines.NAMES)
     assert all(c.expect.outcome in matrix.OUTCOMES for c in matrix.CASES)
     assert [c.id for c in matrix.select(["d_zero_gravity"])] == ["d_zero_gravity"]
     with pytest.raises(KeyError, match="allowed"):
