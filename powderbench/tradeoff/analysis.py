@@ -19,11 +19,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import engines
 from ..comparisons import metrics, references
 from ..paths import RESULTS
 from ..runs import RunRecord, archive, read_timeseries, run_dir
 from ..scenes import Scene, load_scene, scene_hash
-from ..scenes.geometry import SlotHopper, VibratedBox
 from . import gci
 from .rungs import ENGINES, Rung, representative_h, rungs
 from .sweep import read_provenance
@@ -89,9 +89,7 @@ class RungResult:
 
     @property
     def size(self) -> float:
-        if not self.record:
-            return math.nan
-        return _num(self.record.cells if self.rung.engine == "continuum" else self.record.particles)
+        return engines.get(self.rung.engine).size(self.record) if self.record else math.nan
 
     @property
     def dem(self) -> dict:
@@ -155,21 +153,19 @@ def read_rung(rung: Rung, root=RESULTS) -> RungResult:
     except (OSError, ValueError) as err:
         out.status, out.message = "failed", f"timeseries.csv unreadable: {err}"
         return out
-    scene = rung.scene
-    depth = 1.0
-    if isinstance(scene.geometry, (SlotHopper, VibratedBox)):
-        depth = out.dem.get("slab_depth_m") or scene.geometry.depth_m
-    fill = rung.level.dem_fill_fraction if rung.engine == "dem" else 1.0
+    scene, engine = rung.scene, engines.get(rung.engine)
+    depth = engine.depth_m(out.record, scene) if references.is_plane(scene) else 1.0
+    fill = engine.fill_fraction(out.record)
     if "discharge" in scene.measure:
         rate = metrics.discharge_rate(ts)
         out.values["rate"] = rate.rate_kg_s / depth if rate else math.nan
         if rate is None:
             out.notes["rate"] = "less than 1% drained, or too few points for Eq 39"
     if "time_to_empty" in scene.measure:
-        if rung.engine == "dem" and fill < 1:
+        if fill < 1:
             out.values["time_to_empty_s"] = math.nan
-            out.notes["time_to_empty_s"] = (f"DEM fill reduced to {fill:g}: its time to empty is "
-                                            "not the scene's")
+            out.notes["time_to_empty_s"] = (f"{rung.engine} fill reduced to {fill:g}: its time to "
+                                            "empty is not the scene's")
         else:
             tte = metrics.time_to_empty_s(ts)
             out.values["time_to_empty_s"] = tte
