@@ -39,6 +39,7 @@ class NotApplicable(Exception):
 
 class Engine:
     name: str = ""
+    label: str = ""               # how prose names it ("DEM")
     role: str = MODEL
     size_unit: str = ""           # what its size counts: "cells", "particles", ""
     throughput_unit: str = ""

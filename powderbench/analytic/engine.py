@@ -30,6 +30,7 @@ RATE_POINTS = 201
 
 class AnalyticEngine(Engine):
     name = NAME
+    label = "analytic"
     role = REFERENCE
     color, marker = "0.25", "_"
     # a closed-form law: only the last digits of floating point may move

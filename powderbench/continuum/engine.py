@@ -13,6 +13,7 @@ from . import runner
 
 class ContinuumEngine(Engine):
     name = "continuum"
+    label = "continuum"
     size_unit = "cells"
     throughput_unit = "cell-steps/CPU s"
     color, marker = "#1f77b4", "o"

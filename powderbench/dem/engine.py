@@ -15,6 +15,7 @@ from .physics import DemOptions
 
 class DemEngine(Engine):
     name = "dem"
+    label = "DEM"
     size_unit = "particles"
     throughput_unit = "particle-steps/CPU s"
     color, marker = "#d62728", "s"

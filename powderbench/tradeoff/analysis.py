@@ -164,7 +164,7 @@ def read_rung(rung: Rung, root=RESULTS) -> RungResult:
     if "time_to_empty" in scene.measure:
         if fill < 1:
             out.values["time_to_empty_s"] = math.nan
-            out.notes["time_to_empty_s"] = (f"{rung.engine} fill reduced to {fill:g}: its time to "
+            out.notes["time_to_empty_s"] = (f"{engine.label} fill reduced to {fill:g}: its time to "
                                             "empty is not the scene's")
         else:
             tte = metrics.time_to_empty_s(ts)
