@@ -27,6 +27,26 @@ def variant_part(key: str, value) -> str:
     return f"{key}_" + re.sub(r"[^A-Za-z0-9._-]+", "-", text).strip("-")
 
 
+def _parent(data: dict, dotted: str) -> tuple[dict | list, str | int]:
+    """The container holding a dotted field of a scene's data, and the key in it (a digit
+    is a list index: operations.vibration.0.frequency_Hz)."""
+    node, keys = data, dotted.split(".")
+    for k in keys[:-1]:
+        node = node[int(k)] if k.isdigit() else node[k]
+    last = keys[-1]
+    return node, (int(last) if last.isdigit() else last)
+
+
+def get_field(data: dict, dotted: str):
+    node, key = _parent(data, dotted)
+    return node[key]
+
+
+def set_field(data: dict, dotted: str, value) -> None:
+    node, key = _parent(data, dotted)
+    node[key] = value
+
+
 def apply_overrides(scene, assignments: list[str]):
     """The scene with dotted FIELD=VALUE overrides applied and validated again (so a bad
     value is refused naming field, value, allowed range and unit), without its sweep,
@@ -39,17 +59,14 @@ def apply_overrides(scene, assignments: list[str]):
         if not sep or not field:
             raise SceneError(scene.name, [Problem("--set", item, "expected FIELD=VALUE, e.g. "
                                                   "operations.vibration.0.frequency_Hz=30")])
-        node, keys = data, field.split(".")
         try:
-            for k in keys[:-1]:
-                node = node[int(k)] if k.isdigit() else node[k]
-            if not isinstance(node, dict) or keys[-1] not in node:
-                raise KeyError(keys[-1])
+            node, key = _parent(data, field)
+            if not isinstance(node, dict) or key not in node:
+                raise KeyError(key)
         except (KeyError, IndexError, ValueError, TypeError):
             raise SceneError(scene.name, [Problem(field, text, "no such scene field")]) from None
-        node[keys[-1]] = parse_value(text)
-        value = node[keys[-1]]
-        names.append(variant_part(keys[-1], value))
+        node[key] = parse_value(text)
+        names.append(variant_part(key, node[key]))
     data["sweep"] = None
     # a --set run is one variant: the ladder (which may name a sweep value) plans other runs
     data["ladder"] = None

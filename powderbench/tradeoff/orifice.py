@@ -21,7 +21,7 @@ from ..analytic.beverloo import BEVERLOO_3D, BEVERLOO_SLOT
 from .. import engines
 from ..paths import REPO, RESULTS
 from ..scenes import load_scene, scene_hash
-from ..scenes.overrides import apply_overrides
+from ..scenes.overrides import apply_overrides, get_field
 from . import study_runs
 
 #: the competing engines (a reference engine has no ladder and no study runs)
@@ -49,10 +49,8 @@ def opening_sets(study: SceneOpenings, engine: str, value: float) -> list[str]:
     """The engine's sets, plus the opening unless it is the scene's own (so the shipped
     opening is the very run the closure study and the comparison use)."""
     scene = load_scene(study.scene)
-    node = scene.model_dump(mode="json")
-    for key in study.field.split("."):
-        node = node[key]
-    own = [] if math.isclose(node, value, rel_tol=1e-12) else [f"{study.field}={value}"]
+    shipped = get_field(scene.model_dump(mode="json"), study.field)
+    own = [] if math.isclose(shipped, value, rel_tol=1e-12) else [f"{study.field}={value}"]
     return [*study.sets[engine], *own]
 
 

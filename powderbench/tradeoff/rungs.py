@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 from .. import engines
 from ..scenes import Scene
+from ..scenes.overrides import set_field
 from ..scenes.schema import Level
 
 #: the competing engines (a reference engine has no ladder and no study runs)
@@ -78,11 +79,7 @@ def _rung_scene(scene: Scene, name: str, level: Level) -> Scene:
     data["ladder"] = None
     lad = scene.ladder
     if scene.sweep is not None and lad.sweep_value is not None:
-        node = data
-        keys = scene.sweep.field.split(".")
-        for k in keys[:-1]:
-            node = node[int(k)] if k.isdigit() else node[k]
-        node[keys[-1]] = lad.sweep_value
+        set_field(data, scene.sweep.field, lad.sweep_value)
     data["sweep"] = None
     if lad.vibration_model is not None:
         for v in data["operations"]["vibration"]:
