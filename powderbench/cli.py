@@ -208,7 +208,7 @@ def cmd_archive(args: argparse.Namespace) -> int:
 
 
 def cmd_stress(args: argparse.Namespace) -> int:
-    """The stability matrix (issue 7): every case against its written expectation; exit
+    """The stability matrix: every case against its written expectation; exit
     1 if any case misses it."""
     from .stress import matrix, runner, table
     try:
@@ -254,7 +254,7 @@ def cmd_bench_overhead(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    """Run one scene's ladder through one engine (issue 8), then its GCI lines."""
+    """Run one scene's ladder through one engine, then its GCI lines."""
     from .tradeoff import report as tradeoff_report
     from .tradeoff.sweep import sweep
     try:

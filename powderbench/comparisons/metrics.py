@@ -108,7 +108,7 @@ def time_to_empty_s(ts: pd.DataFrame, fraction: float = 0.01) -> float:
 
 
 # ----------------------------------------------------------------------------------------
-# Further measures (issue 6): drained share, bed height over whole cycles, mass balance,
+# Further measures: drained share, bed height over whole cycles, mass balance,
 # and the Eq 41 fit of mass flow against frequency. Same rule as above: timeseries only.
 
 def drained_fraction(ts: pd.DataFrame) -> float:

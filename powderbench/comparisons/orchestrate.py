@@ -24,7 +24,7 @@ from ..engines import NAMES as ENGINES, variant_names
 from ..paths import REPO, REPORTS
 from ..scenes import Scene, SceneError, load_scene, shipped_scenes
 
-#: wall-clock budgets of `make compare` on 2 cores (issue 6)
+#: wall-clock budgets of `make compare` on 2 cores
 BUDGET_S = {"smoke": 600.0, "standard": 7200.0}
 _PROGRESS = re.compile(r"^(?P<label>.*?)[:\]]?\s*t = (?P<t>[-+0-9.eE]+) ?/ ?(?P<end>[-+0-9.eE]+) s")
 

@@ -461,7 +461,7 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
         md += [f"### {title}", "", f"![{title}](figures/{p.name})", ""]
     stability = stability_table(root, out)
     if stability is not None:
-        md += ["## Stability matrix (issue 7)", "", _STABILITY_NOTE, "",
+        md += ["## Stability matrix", "", _STABILITY_NOTE, "",
                markdown_table(stability), ""]
     md += ["## How the numbers are made", ""] + [f"- {m}" for m in method] + \
           [f"- Bed-height windows used: {'; '.join(bed_rules)}" if bed_rules else ""] + [
@@ -492,7 +492,7 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
     h.append("<h2>References</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")
     h.append("<h2>Eq 41</h2><ul>" + "".join(f"<li>{html.escape(x)}</li>" for x in eq41_lines) + "</ul>")
     if stability is not None:
-        h.append("<h2>Stability matrix (issue 7)</h2>")
+        h.append("<h2>Stability matrix</h2>")
         h.append(html_table(stability, _STABILITY_NOTE))
     h.append("<h2>How the numbers are made</h2><ul>" + "".join(f"<li>{html.escape(m)}</li>" for m in method)
              + "</ul></body></html>")

@@ -1,4 +1,4 @@
-"""Regression thresholds at the smoke level (issue 6).
+"""Regression thresholds at the smoke level.
 
 tests/compare/thresholds_smoke.toml lists, per scene, engine, case (variant) and metric,
 the expected value, its tolerance and where the value came from. `make test` checks the

@@ -1,4 +1,4 @@
-"""The stability matrix of issue 7 as data: small variants of the shipped scenes at the
+"""The stability matrix as data: small variants of the shipped scenes at the
 extremes, each with the outcome it must have written beside it.
 
 A case is a shipped scene, `--set` overrides of its fields (the same dotted FIELD=VALUE

@@ -103,7 +103,7 @@ def matches(expect, observed: str, message: str, warnings: list[str],
 
 # --------------------------------------------------------------------- bounds
 def check_bounds(record: RunRecord, alpha_max: float) -> tuple[bool, str]:
-    """(within bounds, worst bound in words) from a run record, as issue 7 states them:
+    """(within bounds, worst bound in words) from a run record:
     each engine's own (Engine.bounds)."""
     return engines.get(record.engine).bounds(record, alpha_max)
 
@@ -207,7 +207,7 @@ def _from_records(base: dict, records: list[RunRecord], alpha_max: float) -> Obs
     elif any(s != "complete" for s in statuses):
         observed = "stops"
     elif not ok:
-        observed = "out of bounds"   # the engine called it complete; issue 7's bounds did not
+        observed = "out of bounds"   # the engine called it complete; the bounds did not
     else:
         observed = "completes"
     worst = max(records, key=lambda r: (r.status != "complete", r.steps))

@@ -1,6 +1,6 @@
 """The stability table: reports/stability.md and .csv from the matrix's observations.
 
-Columns (issue 7): case, engine, expected, observed, time step reached, worst bound,
+Columns: case, engine, expected, observed, time step reached, worst bound,
 message, and whether the expectation was met. The table is built from
 results/stress/<case>/stress.json, so `powderbench report` can include it without
 running anything.
@@ -83,7 +83,7 @@ def write(observations: list[Observed] | None = None, out: Path = REPORTS) -> pd
     short = frame(observations, MESSAGE_CHARS)
     met = sum(o.verdict == "met" for o in observations)
     known = sum(o.verdict == "known miss" for o in observations)
-    text = ["# Stability matrix (issue 7)", "",
+    text = ["# Stability matrix", "",
             f"{met} of {len(observations)} cases meet their written expectation"
             + (f", {known} are known misses of the model (explained in their note)" if known else "")
             + ". Bounds: "

@@ -1,4 +1,4 @@
-"""Cost against accuracy (issue 8): resolution ladders, error estimates, the trade-off report.
+"""Cost against accuracy: resolution ladders, error estimates, the trade-off report.
 
 rungs.py turns a scene's [ladder] into ordinary levels; sweep.py runs them through the
 engines' own run_scene; gci.py is Richardson extrapolation and Roache's GCI; analysis.py

@@ -30,7 +30,7 @@ from ..paths import REPO, REPORTS, RESULTS
 from ..scenes import SceneError, load_scene
 from .rungs import ENGINES, Rung, has_ladder, rungs
 
-#: the scenes `powderbench tradeoff` / `make tradeoff` runs (issue 8)
+#: the scenes `powderbench tradeoff` / `make tradeoff` runs
 TRADEOFF_SCENES = ("conical_hopper", "slot_hopper", "hall_in625", "vibrated_bed")
 LOGS = REPORTS / "logs" / "tradeoff"
 

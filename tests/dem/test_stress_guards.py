@@ -1,4 +1,4 @@
-"""DEM guards of the stability matrix (issue 7): vibration periods under 20 steps are
+"""DEM guards of the stability matrix: vibration periods under 20 steps are
 refined, zero gravity is refused, a duct under 3 diameters warns of jamming, an
 overlapping insertion is measurable, and a silent LIGGGHTS process is stopped."""
 

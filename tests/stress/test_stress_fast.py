@@ -1,4 +1,4 @@
-"""The fast part of the stability matrix (issue 7) and the logic that judges it.
+"""The fast part of the stability matrix and the logic that judges it.
 
 The fast cases (refusals, which cost nothing, and a few smoke runs of seconds) run
 through the engines for real; `make stress` runs every case. The unit tests below prove
