@@ -366,7 +366,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
     p.add_argument("--jobs", type=int, default=1, help="runs at a time (default 1)")
     p.set_defaults(func=cmd_compare)
-    p = sub.add_parser("report", help="write reports/report.{html,md}, summary.csv and figures "
+    p = sub.add_parser("report", help="write reports/report-<level>.{html,md}, summary-<level>.csv and figures "
                                        "from the results as they are")
     p.add_argument("scenes", nargs="*", help="shipped scene names (default: all)")
     p.add_argument("--level", default="standard", help="fidelity level (default: standard)")

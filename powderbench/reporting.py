@@ -3,8 +3,10 @@ unit formatting, the provenance footer of a figure, matplotlib set up for files,
 Markdown and HTML tables."""
 from __future__ import annotations
 
+import base64
 import html
 import math
+from pathlib import Path
 
 import pandas as pd
 
@@ -130,11 +132,16 @@ def html_page_start(title: str, heading: str, stamp: str, lead: str) -> list[str
             f"<p>{html.escape(lead)}</p>"]
 
 
-def html_gallery(figures, folder: str) -> str:
-    """The Figures section: (title, PNG path) pairs, images under `folder`/."""
-    items = "".join(f"<figure><img src='{folder}/{p.name}' alt='{html.escape(t)}'><figcaption>"
+def embedded_png(path) -> str:
+    """A PNG as a data URI, so that an HTML page shows it wherever the page is copied."""
+    return "data:image/png;base64," + base64.b64encode(Path(path).read_bytes()).decode("ascii")
+
+
+def html_gallery(figures, heading: str = "Figures") -> str:
+    """A section of (title, PNG path) pairs, the images embedded in the page."""
+    items = "".join(f"<figure><img src='{embedded_png(p)}' alt='{html.escape(t)}'><figcaption>"
                     f"{html.escape(t)}</figcaption></figure>" for t, p in figures)
-    return f"<h2>Figures</h2><div class='figs'>{items}</div>"
+    return f"<h2>{html.escape(heading)}</h2><div class='figs'>{items}</div>"
 
 
 def html_table(frame: pd.DataFrame, caption: str) -> str:

@@ -1,4 +1,6 @@
-"""The comparison report: reports/report.html and report.md, summary.csv, figures/*.png.
+"""The comparison report of one level: reports/report-<level>.html (figures embedded, so
+the page travels on its own) and report-<level>.md, summary-<level>.csv, and the figures
+as PNG files in reports/figures/<level>/ (the Markdown links them).
 
 Regenerated from results/ by `powderbench report` (and at the end of `powderbench
 compare`); never committed. Every figure and table carries the level, the commit and the
@@ -361,16 +363,17 @@ _OTHERS_NOTE = ("Runs at this level that the scene files do not ask for: the stu
 def write_report(level: str, scenes: list[str] | None = None, job_failures: dict | None = None,
                  compare_status: dict | None = None, root: Path = RESULTS,
                  out: Path = REPORTS) -> list[Path]:
-    """Write report.md, report.html, summary.csv and figures/ for `level`; return the paths."""
+    """Write report-<level>.md and .html, summary-<level>.csv and figures/<level>/; return
+    the paths."""
     st = collect.stamp(level)
     frame = collect.summary_frame(level, scenes, root, extra_failures=job_failures)
-    figs_dir = out / "figures"
+    figs_dir = out / "figures" / level
     figs_dir.mkdir(parents=True, exist_ok=True)
     for old in figs_dir.glob("*.png"):
         old.unlink()
     frame.insert(0, "commit", st.commit)
     frame.insert(1, "report_date", st.date)
-    csv = out / "summary.csv"
+    csv = out / f"summary-{level}.csv"
     frame.to_csv(csv, index=False)
 
     # the scenes' own cases lead; studies' and --set runs at the same level follow apart
@@ -447,7 +450,7 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
         md += ["## Not applicable", ""]
         md += [f"- {r.scene} {r.engine}: {r.message}" for _, r in unfit.iterrows()]
         md.append("")
-    md += ["## Summary", "", f"_{st}; every column in SI in summary.csv_", "", markdown_table(table), ""]
+    md += ["## Summary", "", f"_{st}; every column in SI in summary-{level}.csv_", "", markdown_table(table), ""]
     if not others.empty:
         md += ["## Other runs at this level", "", _OTHERS_NOTE, "", markdown_table(others), ""]
     md += [
@@ -458,7 +461,7 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
            "## Eq 41 (mass flow against frequency)", ""] + [f"- {x}" for x in eq41_lines] + [
            "", "## Figures", ""]
     for title, p in figures:
-        md += [f"### {title}", "", f"![{title}](figures/{p.name})", ""]
+        md += [f"### {title}", "", f"![{title}](figures/{level}/{p.name})", ""]
     stability = stability_table(root, out)
     if stability is not None:
         md += ["## Stability matrix", "", _STABILITY_NOTE, "",
@@ -466,7 +469,7 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
     md += ["## How the numbers are made", ""] + [f"- {m}" for m in method] + \
           [f"- Bed-height windows used: {'; '.join(bed_rules)}" if bed_rules else ""] + [
           "", f"Regenerate: `make report FIDELITY={level}` (or `make compare FIDELITY={level}`)."]
-    md_path = out / "report.md"
+    md_path = out / f"report-{level}.md"
     md_path.write_text("\n".join(md) + "\n")
 
     h = html_page_start(f"powderbench {level}", f"powderbench comparison — level {level}",
@@ -481,9 +484,9 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
         h += [f"<li>{html.escape(f'{r.scene} {r.engine}')}: {html.escape(str(r.message))}</li>"
               for _, r in unfit.iterrows()]
         h.append("</ul>")
-    h.append(html_gallery(figures, "figures"))
+    h.append(html_gallery(figures))
     h.append("<h2>Summary</h2>")
-    h.append(html_table(table, f"{st}; every column in SI in summary.csv"))
+    h.append(html_table(table, f"{st}; every column in SI in summary-{level}.csv"))
     if not others.empty:
         h.append("<h2>Other runs at this level</h2>")
         h.append(html_table(others, _OTHERS_NOTE))
@@ -496,6 +499,6 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
         h.append(html_table(stability, _STABILITY_NOTE))
     h.append("<h2>How the numbers are made</h2><ul>" + "".join(f"<li>{html.escape(m)}</li>" for m in method)
              + "</ul></body></html>")
-    html_path = out / "report.html"
+    html_path = out / f"report-{level}.html"
     html_path.write_text("\n".join(h) + "\n")
     return [html_path, md_path, csv]

@@ -410,12 +410,12 @@ def write_report(scenes=TRADEOFF_SCENES, root: Path = RESULTS, out: Path = REPOR
                         ", ".join(s.scene.name for s in results) + "." + timing)
     h += ["<h2>Grid convergence (every ladder)</h2>",
           html_table(gci_table, stamp) if len(gci_table) else "<p>no ladders</p>",
-          html_gallery(figures, "tradeoff_figures")]
+          html_gallery(figures)]
     h += ["<h2>Closure study (continuum hoppers)</h2>",
           html_table(study_table.drop(columns=["what"]), stamp),
           "<ul>" + "".join(f"<li><b>{html.escape(c.name)}</b>: {html.escape(c.what)}</li>"
                            for c in study.candidates) + "</ul>",
-          html_gallery(snapshot_figures, "tradeoff_figures"),
+          html_gallery(snapshot_figures, "Pictures near the orifice"),
           "<h2>Orifice study: the empty annulus (Beverloo scaling per engine)</h2>",
           f"<p>{html.escape(ORIFICE_PROSE)}</p>", html_table(openings_table, stamp),
           "<h2>Cohesion factor across meshes (hall_alsi10mg)</h2>",

@@ -14,22 +14,25 @@ def written(tmp_path_factory):
 
 def test_report_files_and_stamp(written):
     out, paths = written
-    assert {p.name for p in paths} == {"report.html", "report.md", "summary.csv"}
-    md = (out / "report.md").read_text()
+    assert {p.name for p in paths} == {"report-smoke.html", "report-smoke.md", "summary-smoke.csv"}
+    md = (out / "report-smoke.md").read_text()
     st = collect.stamp("smoke")
     assert f"level smoke | commit {st.commit}" in md
     assert md.count(f"commit {st.commit}") >= 3       # header, each table
-    html = (out / "report.html").read_text()
-    assert "<table>" in html and "figures/cost_vs_error.png" in html
-    pngs = {p.name for p in (out / "figures").glob("*.png")}
+    html = (out / "report-smoke.html").read_text()
+    # the page travels alone: every image is embedded, none is a link to a file
+    assert "<table>" in html and "<img src='data:image/png;base64," in html
+    assert html.count("<img ") == html.count("<img src='data:image/png;base64,")
+    assert "figures/smoke/cost_vs_error.png" in md
+    pngs = {p.name for p in (out / "figures" / "smoke").glob("*.png")}
     assert {"cost_vs_error.png", "bed_height_vibrated_bed.png", "mass_conical_hopper.png",
             "mass_slot_hopper.png", "mass_hall_in625.png"} <= pngs
-    assert all((out / "figures" / p).stat().st_size > 10_000 for p in pngs)
+    assert all((out / "figures" / "smoke" / p).stat().st_size > 10_000 for p in pngs)
 
 
 def test_summary_csv_has_rates_heights_differences_costs_models(written):
     out, _ = written
-    frame = pd.read_csv(out / "summary.csv")
+    frame = pd.read_csv(out / "summary-smoke.csv")
     for col in ("scene", "engine", "level", "status", "rate", "rate_stderr", "rate_window",
                 "time_to_empty_s", "bed_mean_m", "bed_std_m", "mass_balance_error", "diff_reference",
                 "diff_rate_vs_dem", "diff_bed_vs_dem", "wall_s", "cpu_s", "cpu_per_sim_s",
@@ -46,8 +49,8 @@ def test_one_failing_scene_does_not_lose_the_others(tmp_path):
     assert jobs[0].rc != 0 and jobs[1].rc == 0
     failures = {("no_such_scene", "continuum"): "exited %d" % jobs[0].rc}
     report.write_report("smoke", ["slot_hopper", "no_such_scene"], job_failures=failures, out=tmp_path)
-    frame = pd.read_csv(tmp_path / "summary.csv")
+    frame = pd.read_csv(tmp_path / "summary-smoke.csv")
     rows = frame.set_index(["scene", "engine"])
     assert rows.loc[("no_such_scene", "continuum"), "status"] == "failed"
     assert rows.loc[("slot_hopper", "continuum"), "status"] == "complete"
-    assert "no_such_scene continuum: failed" in (tmp_path / "report.md").read_text()
+    assert "no_such_scene continuum: failed" in (tmp_path / "report-smoke.md").read_text()

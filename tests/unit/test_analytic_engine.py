@@ -70,7 +70,7 @@ def test_report_names_not_applicable_apart_from_failures(tmp_path):
     with archive.archive_under(tmp_path / "benchmarks"):
         report.write_report("smoke", ["conical_hopper", "hall_in625"], root=results,
                             out=tmp_path / "reports")
-    md = (tmp_path / "reports" / "report.md").read_text()
+    md = (tmp_path / "reports" / "report-smoke.md").read_text()
     not_complete = md.split("## Not complete")[1].split("## ")[0]
     unfit = md.split("## Not applicable")[1].split("## ")[0]
     assert "hall_in625 analytic" in unfit and "air drag" in unfit

@@ -326,7 +326,7 @@ def test_report_keeps_study_runs_out_of_the_scene_table(tmp_path):
     _put(results, _stamped(variant="orifice_radius_m_0.009"))
     with archive.archive_under(stored):
         report.write_report("smoke", [SCENE], root=results, out=tmp_path / "reports")
-    md = (tmp_path / "reports" / "report.md").read_text()
+    md = (tmp_path / "reports" / "report-smoke.md").read_text()
     summary, others = md.split("## Other runs at this level")
     others = others.split("## Cost")[0]
     assert "orifice_radius_m_0.009" not in summary and "orifice_radius_m_0.009" in others

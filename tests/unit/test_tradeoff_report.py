@@ -211,6 +211,7 @@ def test_report_from_converging_ladders(tmp_path, scene, reads_of_real_results):
     for p in (out / "tradeoff_figures").glob("*.png"):
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         assert f"tradeoff_figures/{p.name}" in md
+    assert page.count("<img ") == page.count("<img src='data:image/png;base64,") > 0
     assert reads_of_real_results == [], sorted(set(map(str, reads_of_real_results)))
 
 
