@@ -22,14 +22,14 @@ $(VENV)/.installed: requirements.lock pyproject.toml
 openfoam: system
 	@bash scripts/build-openfoam.sh
 
-## test: the whole suite (unit tests, then real OpenFOAM runs)
-test: venv
+## test: the whole suite (unit tests, then real OpenFOAM runs); brings up what it needs first
+test: venv openfoam
 	$(VENV)/bin/pytest -q tests
 
 test-unit: venv
 	$(VENV)/bin/pytest -q tests/unit
 
-test-openfoam: venv
+test-openfoam: venv openfoam
 	$(VENV)/bin/pytest -q tests/openfoam
 
 doctor validate explain: venv
@@ -46,7 +46,7 @@ JOBS ?= 2
 NP ?= 1
 FORCE_FLAG = $(if $(filter 1 yes true,$(FORCE)),--force)
 .PHONY: compare report rebaseline stress
-compare: venv
+compare: venv openfoam
 	@$(PB) compare --level $(FIDELITY) --jobs $(JOBS) --np $(NP) $(FORCE_FLAG)
 
 ## report: rewrite reports/ from the results as they are (no runs)
@@ -54,19 +54,19 @@ report: venv
 	@$(PB) report --level $(FIDELITY)
 
 ## rebaseline: fresh smoke runs, then rewrite tests/compare/thresholds_smoke.toml (old | new printed)
-rebaseline: venv
+rebaseline: venv openfoam
 	@$(VENV)/bin/python -m powderbench.comparisons.thresholds rebaseline --jobs $(JOBS) $(FORCE_FLAG)
 
 ## stress: the stability matrix, every case (make test runs its fast part); reports/stability.{md,csv}
 ##   make stress [FORCE=1]
-stress: venv
+stress: venv openfoam
 	@nice -n 10 $(PB) stress $(FORCE_FLAG)
 
 ## tradeoff: resolution ladders of the hopper, funnel and vibrated-bed scenes through both
 ##   engines (finished rungs reused), then reports/tradeoff.{html,md} and the GCI table
 ##   make tradeoff [JOBS=2] [FORCE=1]
 .PHONY: tradeoff
-tradeoff: venv
+tradeoff: venv openfoam
 	@nice -n 10 $(PB) tradeoff --jobs $(JOBS) --np $(NP) $(FORCE_FLAG)
 
 ## archive: copy complete, current runs of results/ into the committed benchmarks/ (then

@@ -24,6 +24,18 @@ def _run_options() -> dict[str, tuple[list[str], str]]:
     return out
 
 
+def _version() -> str:
+    from . import __version__
+    from .runs.provenance import git_state
+    commit, clean = git_state()
+    return f"powderbench {__version__} (commit {commit}{'' if clean in (True, None) else ', modified'})"
+
+
+def _complain(text: str) -> None:
+    """INVALID, REFUSED and ERROR lines go to stderr; results and tables to stdout."""
+    print(text, file=sys.stderr)
+
+
 def _scene_args(names: list[str]) -> list[str]:
     return names or [p.stem for p in shipped_scenes()]
 
@@ -35,7 +47,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
             scene = load_scene(name)
         except SceneError as err:
             failed += 1
-            print(f"INVALID {err}")
+            _complain(f"INVALID {err}")
             continue
         print(f"ok      {scene.name}: {scene.geometry.kind}, {scene.powder.name}, "
               f"levels {', '.join(scene.levels)}")
@@ -48,7 +60,7 @@ def cmd_explain(args: argparse.Namespace) -> int:
         try:
             scene = load_scene(name)
         except SceneError as err:
-            print(f"INVALID {err}")
+            _complain(f"INVALID {err}")
             status = 1
             continue
         sel = select_models(scene)
@@ -83,12 +95,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     try:
         engine = engines.get(args.engine)
     except NotImplementedError as err:
-        print(f"ERROR {err}")
+        _complain(f"ERROR {err}")
         return 2
     known = _run_options()
     options = {k: getattr(args, k) for k in known if getattr(args, k, None) is not None}
     for key in sorted(set(options) - set(engine.options)):
-        print(f"ERROR --{key.replace('_', '-')} applies to --engine {' or '.join(known[key][0])} only")
+        _complain(f"ERROR --{key.replace('_', '-')} applies to --engine {' or '.join(known[key][0])} only")
         return 2
     failed = 0
     for name in _scene_args(args.scenes):
@@ -103,7 +115,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             print(f"NOT APPLICABLE {name} ({args.engine}): {why}")
             continue
         except (SceneError, engine.RefusedScene) as err:
-            print(f"REFUSED {name}: {err}")
+            _complain(f"REFUSED {name}: {err}")
             failed += 1
             continue
         except KeyboardInterrupt:
@@ -132,13 +144,13 @@ def cmd_calibrate_c0(args: argparse.Namespace) -> int:
     try:
         scene = load_scene(args.scene)
     except SceneError as err:
-        print(f"INVALID {err}")
+        _complain(f"INVALID {err}")
         return 1
     ladder = rungs(scene, "continuum")
     for name in ("rung", "match_rung"):
         value = getattr(args, name)
         if value is not None and not 0 <= value < len(ladder):
-            print(f"ERROR --{name.replace('_', '-')} {value}: {scene.name} has "
+            _complain(f"ERROR --{name.replace('_', '-')} {value}: {scene.name} has "
                   + (f"continuum rungs 0-{len(ladder) - 1} ([ladder] continuum_cell_size_m)"
                      if ladder else "no continuum [ladder]"))
             return 2
@@ -146,7 +158,7 @@ def cmd_calibrate_c0(args: argparse.Namespace) -> int:
     if args.match_rung is not None:
         rate, why = c0_transfer.reference_rate_kg_s(scene, args.match_rung)
         if why:
-            print(f"ERROR --match-rung {args.match_rung}: no current Eq 39 rate ({why}); run it "
+            _complain(f"ERROR --match-rung {args.match_rung}: no current Eq 39 rate ({why}); run it "
                   f"first: python -m powderbench.tradeoff.sweep rung {scene.name} continuum "
                   f"{args.match_rung}")
             return 2
@@ -155,7 +167,7 @@ def cmd_calibrate_c0(args: argparse.Namespace) -> int:
               f"(h = {ladder[args.match_rung].level.cell_size_m:g} m) at C0 = "
               f"{scene.powder.cohesion.c0:g}: {1e3 * rate:.4g} g/s")
     if time_to_empty is None:
-        print("ERROR give --time-to-empty (s) or --match-rung")
+        _complain("ERROR give --time-to-empty (s) or --match-rung")
         return 2
     level = args.level
     if args.rung is not None:
@@ -214,7 +226,7 @@ def cmd_stress(args: argparse.Namespace) -> int:
     try:
         cases = matrix.select(args.case, fast=args.fast)
     except KeyError as err:
-        print(f"ERROR {err.args[0]}")
+        _complain(f"ERROR {err.args[0]}")
         return 2
     observed = runner.run_matrix(cases, force=args.force)
     frame = table.write(table.collect())
@@ -261,7 +273,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         tasks = sweep([args.scene], (args.engine,), jobs=args.jobs, force=args.force,
                       np_ranks=args.np)
     except SceneError as err:
-        print(f"INVALID {err}")
+        _complain(f"INVALID {err}")
         return 1
     if not tasks:
         return 1
@@ -316,6 +328,7 @@ def cmd_orifice(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="powderbench", description=__doc__)
+    parser.add_argument("--version", action="version", version=_version())
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("validate", help="check scene files before any compute is spent")
     p.add_argument("scenes", nargs="*", help="scene files or shipped scene names (default: all)")

@@ -5,7 +5,9 @@
 set -euo pipefail
 
 SRC_DIR=${POWDERBENCH_THIRD_PARTY:-$(cd "$(dirname "$0")/.." && pwd)/third_party}
-packages=(openfoam libopenfoam liggghts openmpi-bin bzip2 dpkg-dev)
+# g++ and make build wmake's tools, the solver and the user library: a bare Debian 12
+# has neither (the packaged OpenFOAM does not pull a compiler in)
+packages=(openfoam libopenfoam liggghts openmpi-bin bzip2 dpkg-dev g++ make)
 
 missing=()
 for p in "${packages[@]}"; do

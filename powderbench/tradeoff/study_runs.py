@@ -81,7 +81,9 @@ def run_commands(commands: list[list[str]], jobs: int = 1) -> int:
     many failed."""
     def run(cmd):
         proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True)
-        last = [line for line in proc.stdout.splitlines() if line.strip()][-1:] or [proc.stderr[-300:]]
+        # a refusal or error is on stderr: the line that says why
+        text = proc.stderr if proc.returncode and proc.stderr.strip() else proc.stdout
+        last = [line for line in text.splitlines() if line.strip()][-1:] or [proc.stderr[-300:]]
         print(last[0], flush=True)
         return proc.returncode
 

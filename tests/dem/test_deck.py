@@ -8,6 +8,7 @@ from powderbench.dem.layout import build_layout
 from powderbench.dem.plan import plan_run
 from powderbench.dem.runner import variants
 from powderbench.runs import RunRecord, run_dir
+from powderbench.runs.record import results_under
 from powderbench.scenes import load_scene
 
 
@@ -70,21 +71,21 @@ def test_set_override_is_validated_with_field_range_and_unit():
         apply_overrides(scene, ["operations.vibration.0.frequncy_Hz=3"])
 
 
-def test_cli_refuses_a_time_step_above_03_before_any_compute(capsys, monkeypatch, tmp_path):
-    monkeypatch.setattr("powderbench.runs.record.RESULTS", tmp_path)
-    code = main(["run", "conical_hopper", "--engine", "dem", "--level", "smoke",
-                 "--dt-fraction", "0.45", "--set", "operations.run_time_s=3.0"])
-    text = capsys.readouterr().out
+def test_cli_refuses_a_time_step_above_03_before_any_compute(capsys, tmp_path):
+    with results_under(tmp_path):
+        code = main(["run", "conical_hopper", "--engine", "dem", "--level", "smoke",
+                     "--dt-fraction", "0.45", "--set", "operations.run_time_s=3.0"])
+        where = run_dir("conical_hopper", "dem", "smoke", "run_time_s_3")
+    text = capsys.readouterr().err
     assert code == 1 and "REFUSED conical_hopper" in text
     assert "of the Rayleigh time" in text and "<= 0.3" in text
-    where = run_dir("conical_hopper", "dem", "smoke", "run_time_s_3")
+    assert tmp_path in where.parents
     rec = RunRecord.read(where)
     assert rec.status == "refused" and "Rayleigh" in rec.message
     assert not (where / "in.fill").exists()
 
 
-def test_cli_refuses_an_over_budget_level(capsys, monkeypatch, tmp_path):
-    monkeypatch.setattr("powderbench.runs.record.RESULTS", tmp_path / "results")
+def test_cli_refuses_an_over_budget_level(capsys, tmp_path):
     from powderbench.scenes.loading import SCENE_DIR
     text = (SCENE_DIR / "hall_in625.toml").read_text().replace(
         'name = "hall_in625"', 'name = "hall_in625_budget_test"')
@@ -92,13 +93,15 @@ def test_cli_refuses_an_over_budget_level(capsys, monkeypatch, tmp_path):
     lines = text.split("[levels.smoke]")
     smoke = lines[1].replace("dem_fill_fraction = 0.002", "dem_fill_fraction = 0.05")
     path.write_text(lines[0] + "[levels.smoke]" + smoke)
-    code = main(["run", str(path), "--engine", "dem", "--level", "smoke"])
-    out = capsys.readouterr().out
+    with results_under(tmp_path / "results"):
+        code = main(["run", str(path), "--engine", "dem", "--level", "smoke"])
+    out = capsys.readouterr().err
     assert code == 1 and "exceeds the level's budget" in out and "dem_fill_fraction <= " in out
+    assert (tmp_path / "results" / "hall_in625_budget_test").is_dir()
 
 
 def test_continuum_engine_is_pluggable(monkeypatch, capsys):
     import powderbench.engines as engines
     monkeypatch.setitem(engines.ENGINES, "continuum", "powderbench.continuum_not_there.runner")
     assert main(["run", "conical_hopper", "--engine", "continuum"]) == 2
-    assert "not implemented yet" in capsys.readouterr().out
+    assert "not implemented yet" in capsys.readouterr().err

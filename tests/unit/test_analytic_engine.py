@@ -80,4 +80,4 @@ def test_report_names_not_applicable_apart_from_failures(tmp_path):
 
 def test_the_options_an_engine_does_not_take_are_refused_before_any_run(capsys):
     assert main(["run", "conical_hopper", "--engine", "analytic", "--dt-fraction", "0.1"]) == 2
-    assert "--dt-fraction applies to --engine dem only" in capsys.readouterr().out
+    assert "--dt-fraction applies to --engine dem only" in capsys.readouterr().err

@@ -32,7 +32,7 @@ def test_calibrate_refuses_a_rung_the_ladder_lacks(capsys):
     args = cli.build_parser().parse_args(["calibrate-c0", "hall_alsi10mg", "--rung", "3",
                                           "--match-rung", "2"])
     assert args.func(args) == 2
-    out = capsys.readouterr().out
+    out = capsys.readouterr().err
     assert "--rung 3" in out and "rungs 0-2" in out
 
 

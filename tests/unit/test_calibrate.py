@@ -1,7 +1,6 @@
 """The C0 search of calibrate-c0 on a known monotone rate law (no solver)."""
 import math
 
-import pytest
 
 from powderbench.continuum.calibrate import bisect_c0
 

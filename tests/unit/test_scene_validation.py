@@ -196,12 +196,11 @@ def test_sweep_of_unknown_field(scene_data):
 
 
 def test_validate_command_rejects_bad_file(tmp_path, capsys, scene_data):
-    import tomllib  # noqa: F401  (the file is written as TOML text below)
     src = (shipped_scenes()[0]).read_text().replace("restitution = 0.8\n", "restitution = 1.5\n", 1)
     bad = tmp_path / "bad.toml"
     bad.write_text(src)
     assert main(["validate", str(bad)]) == 1
-    out = capsys.readouterr().out
+    out = capsys.readouterr().err
     assert "powder.restitution = 1.5" in out and "in (0, 1]" in out
 
 

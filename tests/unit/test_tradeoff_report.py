@@ -13,7 +13,6 @@ honour its `root` (a long sweep may be writing results/ while CI runs).
 """
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np

@@ -1,0 +1,30 @@
+"""Command-line conventions: --version, and refusals and errors on stderr (results on
+stdout), with the exit codes the README states."""
+import pytest
+
+from powderbench import __version__
+from powderbench.cli import main
+
+
+def test_version_names_the_release_and_the_commit(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["--version"])
+    assert stop.value.code == 0
+    assert capsys.readouterr().out.startswith(f"powderbench {__version__} (commit ")
+
+
+def test_a_refusal_goes_to_stderr_with_exit_code_1(capsys):
+    # a misspelt field is refused before any compute, naming the field
+    assert main(["run", "conical_hopper", "--engine", "analytic",
+                 "--set", "geometry.orifice_radius=0.01"]) == 1
+    out, err = capsys.readouterr()
+    assert "REFUSED conical_hopper" in err and "geometry.orifice_radius" in err
+    assert "REFUSED" not in out
+
+
+def test_an_invalid_scene_goes_to_stderr(capsys, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('name = "bad"\n')
+    assert main(["validate", str(bad)]) == 1
+    out, err = capsys.readouterr()
+    assert err.startswith("INVALID") and not out
