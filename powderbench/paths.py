@@ -1,4 +1,9 @@
-"""Where the project keeps its builds and outputs (all git-ignored, rebuilt by commands)."""
+"""Where the project keeps its builds and outputs (all git-ignored, rebuilt by commands).
+
+POWDERBENCH_RESULTS and POWDERBENCH_REPORTS move the run and report roots: the test suite
+keeps its own below build/ (tests/conftest.py), so a user's results/ and reports/ are
+never touched by it."""
+import os
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -8,5 +13,5 @@ BUILD_BIN = BUILD / "bin"                   # the project's own solver and utili
 BUILD_LIB = BUILD / "lib"                   # the project's OpenFOAM user library
 PROJECT_SOLVER = BUILD_BIN / "twoPhaseEulerFoam"
 USER_LIBRARY = BUILD_LIB / "libpowderbenchGranular.so"
-RESULTS = REPO / "results"                  # results/<scene>/<engine>/<level>/
-REPORTS = REPO / "reports"
+RESULTS = Path(os.environ.get("POWDERBENCH_RESULTS") or REPO / "results")  # <scene>/<engine>/<level>/
+REPORTS = Path(os.environ.get("POWDERBENCH_REPORTS") or REPO / "reports")
