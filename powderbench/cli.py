@@ -177,9 +177,24 @@ def cmd_calibrate_c0(args: argparse.Namespace) -> int:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from .comparisons.orchestrate import compare
+    from .comparisons.orchestrate import compare, compare_on_slurm
+    chosen = tuple(args.engine) if args.engine else engines.NAMES
+    if args.executor == "slurm":
+        from .slurm import ClusterOptions
+        options = ClusterOptions(partition=args.partition, account=args.account,
+                                 time_limit_min=args.time_limit_min,
+                                 extra=tuple(args.sbatch_option))
+        return compare_on_slurm(args.level, args.scenes or None, force=args.force,
+                                np_ranks=args.np, names_of_engines=chosen, options=options,
+                                wait=args.wait)
     return compare(args.level, args.scenes or None, force=args.force, np_ranks=args.np,
-                   workers=args.jobs)
+                   workers=args.jobs, names_of_engines=chosen)
+
+
+def cmd_status(args: argparse.Namespace) -> int:
+    from .slurm import status_lines
+    print("\n".join(status_lines(last=args.last)))
+    return 0
 
 
 def cmd_report(args: argparse.Namespace) -> int:
@@ -378,7 +393,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="rerun even valid results")
     p.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
     p.add_argument("--jobs", type=int, default=1, help="runs at a time (default 1)")
+    p.add_argument("--engine", action="append", choices=engines.NAMES, default=[],
+                   help="only this engine (repeatable; default: every engine)")
+    p.add_argument("--executor", choices=("local", "slurm"), default="local",
+                   help="local (default): here, --jobs at a time; slurm: one job-array task "
+                        "per run and the report as a job after them")
+    p.add_argument("--partition", help="slurm: partition (default: the cluster's)")
+    p.add_argument("--account", help="slurm: account (default: the user's)")
+    p.add_argument("--time-limit-min", type=int, default=None,
+                   help="slurm: time limit per task in minutes (default: 1.5 x the run's "
+                        "last wall time + 5 min, or the level's default)")
+    p.add_argument("--sbatch-option", action="append", default=[], metavar="OPTION",
+                   help="slurm: a further sbatch option, verbatim (repeatable)")
+    p.add_argument("--wait", action="store_true", help="slurm: wait for the report job")
     p.set_defaults(func=cmd_compare)
+    p = sub.add_parser("status", help="the last Slurm submissions: each task's state")
+    p.add_argument("--last", type=int, default=3, help="how many submissions (default 3)")
+    p.set_defaults(func=cmd_status)
     p = sub.add_parser("report", help="write reports/report-<level>.{html,md}, summary-<level>.csv and figures "
                                        "from the results as they are")
     p.add_argument("scenes", nargs="*", help="shipped scene names (default: all)")

@@ -7,7 +7,10 @@ set -euo pipefail
 SRC_DIR=${POWDERBENCH_THIRD_PARTY:-$(cd "$(dirname "$0")/.." && pwd)/third_party}
 # g++ and make build wmake's tools, the solver and the user library: a bare Debian 12
 # has neither (the packaged OpenFOAM does not pull a compiler in)
-packages=(openfoam libopenfoam liggghts openmpi-bin bzip2 dpkg-dev g++ make)
+# Slurm (22.05) and munge: `--executor slurm` and its tests on a single-node Slurm
+# (scripts/local-slurm.sh)
+packages=(openfoam libopenfoam liggghts openmpi-bin bzip2 dpkg-dev g++ make
+          slurmctld slurmd slurm-client munge)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -40,4 +43,4 @@ if [ ! -f "$SRC_DIR"/openfoam_1912.200626.orig.tar.bz2 ]; then
   mkdir -p "$SRC_DIR"
   (cd "$SRC_DIR" && apt-get source --download-only openfoam)
 fi
-echo "setup-system: OpenFOAM, LIGGGHTS and the OpenFOAM source are in place"
+echo "setup-system: OpenFOAM, LIGGGHTS, Slurm and the OpenFOAM source are in place"

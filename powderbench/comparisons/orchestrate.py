@@ -9,6 +9,7 @@ reports/logs/<level>/<engine>_<scene>.log.
 """
 from __future__ import annotations
 
+import math
 import os
 import queue
 import re
@@ -249,3 +250,43 @@ def compare(level: str, scenes: list[str] | None = None, force: bool = False, np
     if not_run:
         console.print(f"[yellow]{len(not_run)} not run[/]: " + ", ".join(j.name for j in not_run))
     return 130 if interrupted else (1 if failed or not_run else 0)
+
+
+# ---------------------------------------------------------------------------- on Slurm
+def expected_wall_s(job: Job, level: str) -> float:
+    """The wall time the job's runs took last time (results/ or the archive, any code),
+    summed; NaN where none was ever made."""
+    from .collect import find_runs
+    walls = [r.record.wall_s for r in find_runs(level, [job.scene], names_of_engines=(job.engine,))
+             if r.record is not None and r.record.wall_s]
+    return sum(walls) if walls else math.nan
+
+
+def compare_on_slurm(level: str, scenes: list[str] | None = None, force: bool = False,
+                     np_ranks: int = 1, names_of_engines: tuple[str, ...] = ENGINES,
+                     options=None, wait: bool = False) -> int:
+    """Submit every (scene, engine) run as a task of one job array and the report as a job
+    after it; with `wait`, block until the report job ends and return its verdict."""
+    from .. import slurm
+    jobs, failures = plan_jobs(scenes, names_of_engines)
+    for (scene, engine), why in failures.items():
+        print(f"not submitted: {scene} {engine}: {why}", file=sys.stderr)
+    tasks = [slurm.Task(_command(j, level, np_ranks, force), j.scene, j.engine, np_ranks,
+                        expected_wall_s(j, level)) for j in jobs]
+    report = slurm.python_argv("report", "--level", level, *(scenes or []))
+    try:
+        sub = slurm.submit(tasks, level, f"powderbench-compare-{level}",
+                           options or slurm.ClusterOptions(), report, wait=wait)
+    except slurm.SlurmError as err:
+        print(f"ERROR --executor slurm: {err}", file=sys.stderr)
+        return 2
+    print(f"submitted {len(tasks)} runs as array job {sub.array_job}, the report as job "
+          f"{sub.report_job} (after the array); `powderbench status` shows them; "
+          f"scripts and logs in {sub.folder}")
+    if not wait:
+        return 0
+    states = slurm.job_states(sub.array_job)
+    bad = {k: v for k, v in states.items() if v != "COMPLETED"}
+    for k, v in sorted(bad.items()):
+        print(f"task {k}: {v}", file=sys.stderr)
+    return 1 if bad or failures else 0

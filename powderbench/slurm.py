@@ -1,0 +1,206 @@
+"""Runs submitted to Slurm (`powderbench compare --executor slurm`): one job-array task per
+`powderbench run` command, with `--ntasks` = MPI ranks, a time limit from the run's
+expected cost and `--signal=B:TERM@<s>` so that a run is interrupted resumably before its
+limit; the report is a job that waits for the array (`--dependency=afterany`).
+Resubmitting is safe: a finished run is reused by its hashes, an interrupted one resumes.
+
+Every submission is recorded in <results>/.slurm/<name>/ (the job script, the commands,
+submission.json with the job ids, and the tasks' logs), which `powderbench status` reads.
+Slurm's own commands find the cluster as usual (SLURM_CONF or /etc/slurm).
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import math
+import shlex
+import shutil
+import subprocess
+import sys
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from . import paths
+
+#: expected wall time of one run where no earlier run of it says, by level
+DEFAULT_EXPECTED_S = {"smoke": 600.0, "standard": 4 * 3600.0, "fine": 24 * 3600.0}
+#: the time limit: this many times the expected wall time, plus a fixed margin
+TIME_FACTOR, TIME_MARGIN_S = 1.5, 300.0
+
+
+@dataclass(frozen=True)
+class ClusterOptions:
+    """Where and how jobs are submitted; None leaves the choice to the cluster."""
+    partition: str | None = None
+    account: str | None = None
+    time_limit_min: int | None = None    # None: from the runs' expected wall time
+    signal_lead_s: int = 120             # SIGTERM this long before the limit
+    extra: tuple[str, ...] = ()          # further sbatch options, verbatim
+
+
+@dataclass
+class Task:
+    """One array task: a `powderbench run` command and what it is expected to cost."""
+    argv: list[str]
+    scene: str
+    engine: str
+    ranks: int = 1
+    expected_s: float = math.nan
+
+
+@dataclass
+class Submission:
+    name: str
+    level: str
+    folder: str
+    array_job: str
+    report_job: str | None
+    tasks: list[dict] = field(default_factory=list)
+    submitted_utc: str = ""
+
+    def write(self) -> None:
+        (Path(self.folder) / "submission.json").write_text(json.dumps(asdict(self), indent=2) + "\n")
+
+
+class SlurmError(RuntimeError):
+    pass
+
+
+def available() -> str | None:
+    """None when sbatch can reach a cluster, else why not."""
+    if shutil.which("sbatch") is None:
+        return "sbatch not found (Debian: apt-get install slurm-client)"
+    probe = subprocess.run(["sinfo", "-h", "-o", "%T"], capture_output=True, text=True, timeout=30)
+    if probe.returncode != 0:
+        return f"sinfo failed: {probe.stderr.strip() or probe.stdout.strip()}"
+    return None
+
+
+def time_limit_min(tasks: list[Task], options: ClusterOptions, level: str) -> int:
+    if options.time_limit_min:
+        return options.time_limit_min
+    expected = [t.expected_s for t in tasks if math.isfinite(t.expected_s)]
+    worst = max(expected) if expected else DEFAULT_EXPECTED_S.get(level, DEFAULT_EXPECTED_S["fine"])
+    return max(5, math.ceil((TIME_FACTOR * worst + TIME_MARGIN_S) / 60))
+
+
+def array_script(tasks: list[Task], folder: Path, name: str, minutes: int,
+                 options: ClusterOptions) -> str:
+    ranks = max(t.ranks for t in tasks)
+    lines = ["#!/bin/bash", f"#SBATCH --job-name={name}", f"#SBATCH --array=0-{len(tasks) - 1}",
+             f"#SBATCH --output={folder}/task_%a.out", f"#SBATCH --ntasks={ranks}",
+             f"#SBATCH --time={minutes}", f"#SBATCH --signal=B:TERM@{options.signal_lead_s}",
+             f"#SBATCH --chdir={paths.REPO}"]
+    lines += [f"#SBATCH --partition={options.partition}"] if options.partition else []
+    lines += [f"#SBATCH --account={options.account}"] if options.account else []
+    lines += [f"#SBATCH {x}" for x in options.extra]
+    lines += ["# the task's command replaces this shell, so Slurm's SIGTERM reaches the run",
+              f"mapfile -t RUNS < {shlex.quote(str(folder / 'runs.txt'))}",
+              'eval "exec ${RUNS[$SLURM_ARRAY_TASK_ID]}"', ""]
+    return "\n".join(lines)
+
+
+def submit(tasks: list[Task], level: str, name: str, options: ClusterOptions = ClusterOptions(),
+           report_argv: list[str] | None = None, wait: bool = False) -> Submission:
+    """Submit the tasks as one array and, when given, the report as a job after it."""
+    if not tasks:
+        raise SlurmError("nothing to submit")
+    why = available()
+    if why:
+        raise SlurmError(why)
+    stamp = _dt.datetime.now(_dt.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    folder = paths.RESULTS / ".slurm" / f"{stamp}-{name}"
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "runs.txt").write_text("".join(shlex.join(t.argv) + "\n" for t in tasks))
+    minutes = time_limit_min(tasks, options, level)
+    script = folder / "array.sh"
+    script.write_text(array_script(tasks, folder, name, minutes, options))
+    array_id = _sbatch([str(script)])
+    report_id = None
+    if report_argv:
+        extra = [f"--partition={options.partition}"] if options.partition else []
+        extra += [f"--account={options.account}"] if options.account else []
+        report_id = _sbatch([f"--job-name={name}-report", f"--dependency=afterany:{array_id}",
+                             f"--output={folder}/report.out", f"--chdir={paths.REPO}", "--ntasks=1",
+                             "--time=30", *extra, *(["--wait"] if wait else []),
+                             f"--wrap={shlex.join(report_argv)}"], wait=wait)
+    sub = Submission(name, level, str(folder), array_id, report_id,
+                     [dict(asdict(t), index=i) for i, t in enumerate(tasks)], stamp)
+    sub.write()
+    return sub
+
+
+def _sbatch(args: list[str], wait: bool = False) -> str:
+    proc = subprocess.run(["sbatch", "--parsable", *args], capture_output=True, text=True,
+                          timeout=None if wait else 60)
+    job = proc.stdout.strip().split(";")[0].splitlines()[0] if proc.stdout.strip() else ""
+    if not job.isdigit() or (proc.returncode != 0 and not wait):
+        raise SlurmError(f"sbatch {' '.join(args[:3])} ...: exit {proc.returncode}: "
+                         f"{proc.stderr.strip() or proc.stdout.strip()}")
+    return job
+
+
+# ----------------------------------------------------------------------------- status
+def submissions(root: Path | None = None) -> list[Submission]:
+    base = (root or paths.RESULTS) / ".slurm"
+    out = []
+    for f in sorted(base.glob("*/submission.json")):
+        try:
+            out.append(Submission(**json.loads(f.read_text())))
+        except (ValueError, TypeError):
+            continue
+    return out
+
+
+def job_states(job: str) -> dict[str, str]:
+    """{job or array-task id: Slurm state} from squeue, else scontrol (finished jobs stay
+    there for MinJobAge), else {}."""
+    states = {}
+    q = subprocess.run(["squeue", "-h", "-r", "-j", job, "-o", "%i %T"], capture_output=True,
+                       text=True, timeout=30)
+    for line in q.stdout.splitlines():
+        jid, _, state = line.partition(" ")
+        states[jid] = state.strip()
+    if states:
+        return states
+    s = subprocess.run(["scontrol", "-o", "show", "job", job], capture_output=True, text=True,
+                       timeout=30)
+    for line in s.stdout.splitlines():
+        fields = dict(kv.split("=", 1) for kv in line.split() if "=" in kv)
+        jid = fields.get("JobId", "")
+        if fields.get("ArrayTaskId"):
+            jid = f"{fields.get('ArrayJobId', jid)}_{fields['ArrayTaskId']}"
+        states[jid] = fields.get("JobState", "?")
+    return states
+
+
+def status_lines(root: Path | None = None, last: int = 3) -> list[str]:
+    """The last submissions: each task's Slurm state beside its run's own status."""
+    subs = submissions(root)[-last:]
+    if not subs:
+        return [f"no submissions below {(root or paths.RESULTS) / '.slurm'}"]
+    lines = []
+    for sub in subs:
+        states = job_states(sub.array_job) if shutil.which("squeue") else {}
+        lines.append(f"{sub.name} (submitted {sub.submitted_utc}): array {sub.array_job}"
+                     + (f", report {sub.report_job} {job_states(sub.report_job).get(sub.report_job, '?')}"
+                        if sub.report_job and shutil.which("squeue") else ""))
+        for t in sub.tasks:
+            state = states.get(f"{sub.array_job}_{t['index']}", "?")
+            lines.append(f"  task {t['index']:>3}  {state:<11} {t['engine']} {t['scene']}: "
+                         f"{_run_statuses(t['scene'], t['engine'], sub.level, root)}")
+    return lines
+
+
+def _run_statuses(scene: str, engine: str, level: str, root: Path | None) -> str:
+    """What the task's runs' own run.json files say, e.g. '1 complete, 3 missing'."""
+    from .comparisons.collect import find_runs
+    counts: dict[str, int] = {}
+    for run in find_runs(level, [scene], root or paths.RESULTS, names_of_engines=(engine,)):
+        counts[run.status] = counts.get(run.status, 0) + 1
+    return ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+
+
+def python_argv(*args: str) -> list[str]:
+    """`python -m powderbench.cli ...` with this interpreter (the venv's on a cluster too)."""
+    return [sys.executable, "-m", "powderbench.cli", *args]

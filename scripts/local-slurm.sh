@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# A single-node Slurm on this machine, for the tests and for trying `--executor slurm`
+# without a cluster (../shared/notes/slurm.md): munged, slurmctld and slurmd started by
+# hand (no systemd), their configuration, state and logs in one folder.
+#
+#   scripts/local-slurm.sh start [DIR]   # default build/slurm; prints `export SLURM_CONF=...`
+#   scripts/local-slurm.sh stop  [DIR]   # stops the daemons it started (by their PID files)
+#   scripts/local-slurm.sh status [DIR]
+#
+# Needs root (munged runs as user munge, the Slurm daemons as root) and Debian's
+# slurmctld slurmd slurm-client munge packages (`make setup` installs them).
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cmd=${1:-status}
+DIR=$(realpath -m "${2:-$ROOT/build/slurm}")
+CONF="$DIR/slurm.conf"
+HOST=$(hostname)
+export SLURM_CONF="$CONF"
+
+say() { echo "local-slurm: $*" >&2; }
+
+write_conf() {
+  mkdir -p "$DIR/state" "$DIR/spool" "$DIR/log"
+  local cpus mem
+  cpus=$(nproc)
+  mem=$(( $(awk '/MemTotal/ {print $2}' /proc/meminfo) / 1024 / 2 ))
+  cat > "$CONF" <<CONF
+ClusterName=local
+SlurmctldHost=$HOST
+SlurmUser=root
+AuthType=auth/munge
+StateSaveLocation=$DIR/state
+SlurmdSpoolDir=$DIR/spool
+SlurmctldLogFile=$DIR/log/slurmctld.log
+SlurmdLogFile=$DIR/log/slurmd.log
+SlurmctldPidFile=$DIR/slurmctld.pid
+SlurmdPidFile=$DIR/slurmd.pid
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+ReturnToService=2
+JobAcctGatherType=jobacct_gather/linux
+JobAcctGatherFrequency=5
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/filetxt
+JobCompLoc=$DIR/log/jobcomp.txt
+MpiDefault=none
+KillWait=10
+MinJobAge=3600
+NodeName=$HOST CPUs=$cpus RealMemory=$mem State=UNKNOWN
+PartitionName=debug Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
+CONF
+}
+
+running() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+
+start_munge() {
+  if pgrep -x munged >/dev/null; then return; fi
+  if [ ! -s /etc/munge/munge.key ]; then
+    dd if=/dev/urandom of=/etc/munge/munge.key bs=1024 count=1 status=none
+  fi
+  chown munge:munge /etc/munge/munge.key && chmod 400 /etc/munge/munge.key
+  mkdir -p /run/munge /var/lib/munge /var/log/munge
+  chown munge:munge /run/munge /var/lib/munge /var/log/munge
+  su -s /bin/sh munge -c "munged --force" 2>/dev/null || runuser -u munge -- munged --force
+}
+
+case "$cmd" in
+  start)
+    [ "$(id -u)" = 0 ] || { say "needs root"; exit 1; }
+    command -v slurmctld >/dev/null || { say "slurmctld missing: apt-get install slurmctld slurmd slurm-client munge"; exit 1; }
+    getent hosts "$HOST" >/dev/null || echo "127.0.0.1 $HOST" >> /etc/hosts
+    write_conf
+    start_munge
+    running "$DIR/slurmctld.pid" || slurmctld
+    running "$DIR/slurmd.pid" || slurmd
+    for _ in $(seq 1 60); do
+      state=$(sinfo -h -o %T 2>/dev/null | head -1 || true)
+      case "$state" in idle|mixed|allocated) say "node $HOST $state"; echo "export SLURM_CONF=$CONF"; exit 0;; esac
+      sleep 0.5
+    done
+    say "the node did not come up; logs in $DIR/log"; tail -5 "$DIR/log/"*.log >&2 || true; exit 1
+    ;;
+  stop)
+    for d in slurmd slurmctld; do
+      if running "$DIR/$d.pid"; then kill "$(cat "$DIR/$d.pid")"; fi
+    done
+    say "stopped"
+    ;;
+  status)
+    if running "$DIR/slurmctld.pid" && running "$DIR/slurmd.pid"; then
+      sinfo; echo "export SLURM_CONF=$CONF"
+    else
+      say "not running"; exit 1
+    fi
+    ;;
+  *) say "usage: $0 start|stop|status [DIR]"; exit 2 ;;
+esac

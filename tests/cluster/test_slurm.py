@@ -1,0 +1,111 @@
+"""`--executor slurm` against a real single-node Slurm on this machine (munged, slurmctld
+and slurmd started by scripts/local-slurm.sh for this module, stopped after it): smoke
+runs submitted as a job array with the report as a job after it, their results equal to
+the same runs made locally (within the smoke thresholds' tolerances, comparisons/verify.py),
+and `powderbench status` reporting each task."""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from powderbench.comparisons import verify
+from powderbench.paths import REPO, RESULTS
+
+SCRIPT = REPO / "scripts" / "local-slurm.sh"
+RUNS = [("slot_hopper", "continuum"), ("slot_hopper", "analytic")]
+
+needs = []
+if os.geteuid() != 0:
+    needs.append("the daemons need root")
+if not all(shutil.which(c) for c in ("slurmctld", "slurmd", "sbatch", "munged")):
+    needs.append("Slurm is not installed (make setup installs slurmctld slurmd slurm-client munge)")
+pytestmark = pytest.mark.skipif(bool(needs), reason="; ".join(needs))
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("slurm")
+    start = subprocess.run(["bash", str(SCRIPT), "start", str(folder)], capture_output=True,
+                           text=True, timeout=120)
+    assert start.returncode == 0, start.stderr
+    env = dict(os.environ, SLURM_CONF=str(folder / "slurm.conf"))
+    yield env
+    subprocess.run(["bash", str(SCRIPT), "stop", str(folder)], capture_output=True, timeout=60)
+
+
+def _cli(*args, env, timeout=900):
+    return subprocess.run([sys.executable, "-m", "powderbench.cli", *args], cwd=REPO, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_runs_on_slurm_equal_the_local_ones(cluster, tmp_path):
+    for scene, engine in RUNS:       # the local runs (the suite's, reused when made already)
+        local = _cli("run", scene, "--engine", engine, "--level", "smoke", env=os.environ)
+        assert local.returncode == 0, local.stdout + local.stderr
+    env = dict(cluster, POWDERBENCH_RESULTS=str(tmp_path / "results"),
+               POWDERBENCH_REPORTS=str(tmp_path / "reports"))
+    scenes = sorted({s for s, _ in RUNS})
+    engines = [a for _, e in RUNS for a in ("--engine", e)]
+    sub = _cli("compare", *scenes, "--level", "smoke", *engines, "--executor", "slurm", "--wait",
+               env=env)
+    assert sub.returncode == 0, sub.stdout + sub.stderr
+    assert "submitted 2 runs as array job" in sub.stdout
+    for scene, engine in RUNS:
+        verdict = verify.compare(RESULTS / scene / engine / "smoke",
+                                 tmp_path / "results" / scene / engine / "smoke", scene, engine, "smoke")
+        assert verdict.ok, verify.report([verdict])
+    assert (tmp_path / "reports" / "report-smoke.html").exists()   # the report job ran after
+    status = _cli("status", "--last", "1", env=env, timeout=60)
+    lines = [line for line in status.stdout.splitlines() if line.strip().startswith("task")]
+    assert len(lines) == 2 and all("COMPLETED" in line and "1 complete" in line for line in lines), \
+        status.stdout
+
+
+def _task_state(env, job: str) -> str:
+    out = subprocess.run(["scontrol", "-o", "show", "job", job], env=env, capture_output=True,
+                         text=True, timeout=30).stdout
+    for field in out.split():
+        if field.startswith("JobState="):
+            return field.split("=", 1)[1]
+    return "?"
+
+
+def test_a_job_stopped_at_its_time_limit_resumes_on_resubmission(cluster, tmp_path):
+    """The time limit emulated as Slurm delivers it (--signal=B:TERM to the batch shell,
+    which is the run itself): the run records 'interrupted', never complete; resubmitting
+    the same compare resumes it (the same started_utc) and completes it."""
+    import json
+    import time
+    env = dict(cluster, POWDERBENCH_RESULTS=str(tmp_path / "results"),
+               POWDERBENCH_REPORTS=str(tmp_path / "reports"))
+    args = ("compare", "conical_hopper", "--level", "smoke", "--engine", "continuum",
+            "--executor", "slurm")
+    sub = _cli(*args, env=env, timeout=120)
+    assert sub.returncode == 0, sub.stderr
+    array = sub.stdout.split("array job ")[1].split(",")[0]
+    run = tmp_path / "results" / "conical_hopper" / "continuum" / "smoke"
+    log = run / "case" / "log.twoPhaseEulerFoam"
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline:            # until the solver is a third of the way
+        times = [float(x.split()[2]) for x in log.read_text().splitlines()
+                 if x.startswith("Time = ")] if log.exists() else []
+        if times and times[-1] > 0.05:
+            break
+        time.sleep(1)
+    else:
+        pytest.fail(f"the run never got going: {_task_state(env, array + '_0')}")
+    subprocess.run(["scancel", "--batch", "--signal=TERM", f"{array}_0"], env=env, check=True,
+                   timeout=30)
+    while _task_state(env, f"{array}_0") in ("RUNNING", "COMPLETING", "PENDING"):
+        time.sleep(1)
+    first = json.loads((run / "run.json").read_text())
+    assert first["status"] == "interrupted" and first["simulated_s"] < 0.15, first["status"]
+    again = _cli(*args, "--wait", env=env, timeout=600)
+    assert again.returncode == 0, again.stdout + again.stderr
+    done = json.loads((run / "run.json").read_text())
+    assert done["status"] == "complete" and done["simulated_s"] >= 0.15 - 1e-9
+    assert done["started_utc"] == first["started_utc"]          # resumed, not started again
