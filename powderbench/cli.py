@@ -8,6 +8,7 @@ import sys
 from .scenes import SceneError, load_scene, select_models, shipped_scenes
 from . import engines
 from .scenes.overrides import apply_overrides
+from .slurm import add_options as slurm_options
 
 
 def _run_options() -> dict[str, tuple[list[str], str]]:
@@ -180,13 +181,10 @@ def cmd_compare(args: argparse.Namespace) -> int:
     from .comparisons.orchestrate import compare, compare_on_slurm
     chosen = tuple(args.engine) if args.engine else engines.NAMES
     if args.executor == "slurm":
-        from .slurm import ClusterOptions
-        options = ClusterOptions(partition=args.partition, account=args.account,
-                                 time_limit_min=args.time_limit_min,
-                                 extra=tuple(args.sbatch_option))
+        from .slurm import options_from
         return compare_on_slurm(args.level, args.scenes or None, force=args.force,
-                                np_ranks=args.np, names_of_engines=chosen, options=options,
-                                wait=args.wait)
+                                np_ranks=args.np, names_of_engines=chosen,
+                                options=options_from(args), wait=args.wait)
     return compare(args.level, args.scenes or None, force=args.force, np_ranks=args.np,
                    workers=args.jobs, names_of_engines=chosen)
 
@@ -243,6 +241,15 @@ def cmd_stress(args: argparse.Namespace) -> int:
     except KeyError as err:
         _complain(f"ERROR {err.args[0]}")
         return 2
+    if args.executor == "slurm":
+        from . import slurm
+        tasks = [slurm.Task(slurm.python_argv("stress", "--case", c.id, *(["--force"] if args.force
+                                                                          else [])),
+                            c.scene, c.engine) for c in cases]
+        # the table job finds every case's observation recorded and reuses it
+        report = slurm.python_argv("stress", *[a for c in cases for a in ("--case", c.id)])
+        return slurm.submit_and_tell(tasks, "smoke", "powderbench-stress", slurm.options_from(args),
+                                     report, args.wait)
     observed = runner.run_matrix(cases, force=args.force)
     frame = table.write(table.collect())
     shown = frame[frame["case"].isin([c.id for c in cases])]
@@ -283,7 +290,11 @@ def cmd_bench_overhead(args: argparse.Namespace) -> int:
 def cmd_sweep(args: argparse.Namespace) -> int:
     """Run one scene's ladder through one engine, then its GCI lines."""
     from .tradeoff import report as tradeoff_report
-    from .tradeoff.sweep import sweep
+    from .tradeoff.sweep import sweep, sweep_on_slurm
+    if args.executor == "slurm":
+        from .slurm import options_from
+        return sweep_on_slurm([args.scene], (args.engine,), force=args.force, np_ranks=args.np,
+                              options=options_from(args), wait=args.wait)
     try:
         tasks = sweep([args.scene], (args.engine,), jobs=args.jobs, force=args.force,
                       np_ranks=args.np)
@@ -306,6 +317,11 @@ def cmd_tradeoff(args: argparse.Namespace) -> int:
     from .tradeoff.sweep import TRADEOFF_SCENES, sweep
     scenes = args.scenes or list(TRADEOFF_SCENES)
     wall, status = None, 0
+    if args.executor == "slurm" and not args.report_only:
+        from .slurm import options_from
+        from .tradeoff.sweep import sweep_on_slurm
+        return sweep_on_slurm(scenes, force=args.force, np_ranks=args.np,
+                              options=options_from(args), wait=args.wait)
     if not args.report_only:
         import time
         t0 = time.monotonic()
@@ -395,17 +411,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=1, help="runs at a time (default 1)")
     p.add_argument("--engine", action="append", choices=engines.NAMES, default=[],
                    help="only this engine (repeatable; default: every engine)")
-    p.add_argument("--executor", choices=("local", "slurm"), default="local",
-                   help="local (default): here, --jobs at a time; slurm: one job-array task "
-                        "per run and the report as a job after them")
-    p.add_argument("--partition", help="slurm: partition (default: the cluster's)")
-    p.add_argument("--account", help="slurm: account (default: the user's)")
-    p.add_argument("--time-limit-min", type=int, default=None,
-                   help="slurm: time limit per task in minutes (default: 1.5 x the run's "
-                        "last wall time + 5 min, or the level's default)")
-    p.add_argument("--sbatch-option", action="append", default=[], metavar="OPTION",
-                   help="slurm: a further sbatch option, verbatim (repeatable)")
-    p.add_argument("--wait", action="store_true", help="slurm: wait for the report job")
+    slurm_options(p)
     p.set_defaults(func=cmd_compare)
     p = sub.add_parser("status", help="the last Slurm submissions: each task's state")
     p.add_argument("--last", type=int, default=3, help="how many submissions (default 3)")
@@ -433,6 +439,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--case", action="append", default=[], metavar="ID",
                    help="run only this case (repeatable)")
     p.add_argument("--force", action="store_true", help="rerun even recorded cases")
+    slurm_options(p)
     p.set_defaults(func=cmd_stress)
     p = sub.add_parser("bench-overhead", help="wall-time ratio: project solver + user library "
                                                "vs the packaged solver, same case, one run")
@@ -452,6 +459,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=1, help="rungs at a time (default 1)")
     p.add_argument("--np", type=int, default=1, help="MPI ranks per rung (default 1)")
     p.add_argument("--force", action="store_true", help="rerun even finished rungs")
+    slurm_options(p)
     p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("tradeoff", help="the ladders of the hopper, funnel and vibrated-bed "
                                          "scenes through both engines, then reports/tradeoff."
@@ -463,6 +471,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="rerun even finished rungs")
     p.add_argument("--report-only", action="store_true", help="write the report from the "
                                                               "results as they are (no runs)")
+    slurm_options(p)
     p.set_defaults(func=cmd_tradeoff)
     p = sub.add_parser("closures", help="the continuum hoppers' closure study "
                                          "(studies/closures.toml): its table; --run runs what "

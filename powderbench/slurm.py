@@ -40,12 +40,15 @@ class ClusterOptions:
 
 @dataclass
 class Task:
-    """One array task: a `powderbench run` command and what it is expected to cost."""
+    """One array task: a command that makes one run (or one stability case), what it is
+    expected to cost, and where its run.json is (scene, engine, level; level "" for a
+    stability case, whose record is its stress.json)."""
     argv: list[str]
     scene: str
     engine: str
     ranks: int = 1
     expected_s: float = math.nan
+    level: str = ""
 
 
 @dataclass
@@ -187,8 +190,9 @@ def status_lines(root: Path | None = None, last: int = 3) -> list[str]:
                         if sub.report_job and shutil.which("squeue") else ""))
         for t in sub.tasks:
             state = states.get(f"{sub.array_job}_{t['index']}", "?")
-            lines.append(f"  task {t['index']:>3}  {state:<11} {t['engine']} {t['scene']}: "
-                         f"{_run_statuses(t['scene'], t['engine'], sub.level, root)}")
+            runs = (_run_statuses(t["scene"], t["engine"], t.get("level") or sub.level, root)
+                    if t.get("level", sub.level) else shlex.join(t["argv"][3:]))
+            lines.append(f"  task {t['index']:>3}  {state:<11} {t['engine']} {t['scene']}: {runs}")
     return lines
 
 
@@ -199,6 +203,45 @@ def _run_statuses(scene: str, engine: str, level: str, root: Path | None) -> str
     for run in find_runs(level, [scene], root or paths.RESULTS, names_of_engines=(engine,)):
         counts[run.status] = counts.get(run.status, 0) + 1
     return ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+
+
+def add_options(parser) -> None:
+    """The --executor flags, the same on every command that can submit."""
+    parser.add_argument("--executor", choices=("local", "slurm"), default="local",
+                        help="local (default): here; slurm: one job-array task per run and "
+                             "the report as a job after them")
+    parser.add_argument("--partition", help="slurm: partition (default: the cluster's)")
+    parser.add_argument("--account", help="slurm: account (default: the user's)")
+    parser.add_argument("--time-limit-min", type=int, default=None,
+                        help="slurm: time limit per task in minutes (default: 1.5 x the run's "
+                             "last wall time + 5 min, or the level's default)")
+    parser.add_argument("--sbatch-option", action="append", default=[], metavar="OPTION",
+                        help="slurm: a further sbatch option, verbatim (repeatable)")
+    parser.add_argument("--wait", action="store_true", help="slurm: wait for the report job")
+
+
+def options_from(args) -> ClusterOptions:
+    return ClusterOptions(partition=args.partition, account=args.account,
+                          time_limit_min=args.time_limit_min, extra=tuple(args.sbatch_option))
+
+
+def submit_and_tell(tasks: list[Task], level: str, name: str, options: ClusterOptions,
+                    report_argv: list[str] | None, wait: bool) -> int:
+    """Submit, print what was submitted; with `wait`, exit 1 unless every task completed."""
+    try:
+        sub = submit(tasks, level, name, options, report_argv, wait=wait)
+    except SlurmError as err:
+        print(f"ERROR --executor slurm: {err}", file=sys.stderr)
+        return 2
+    print(f"submitted {len(tasks)} runs as array job {sub.array_job}, the report as job "
+          f"{sub.report_job} (after the array); `powderbench status` shows them; "
+          f"scripts and logs in {sub.folder}")
+    if not wait:
+        return 0
+    bad = {k: v for k, v in job_states(sub.array_job).items() if v != "COMPLETED"}
+    for k, v in sorted(bad.items()):
+        print(f"task {k}: {v}", file=sys.stderr)
+    return 1 if bad else 0
 
 
 def python_argv(*args: str) -> list[str]:

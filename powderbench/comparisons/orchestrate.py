@@ -272,21 +272,8 @@ def compare_on_slurm(level: str, scenes: list[str] | None = None, force: bool = 
     for (scene, engine), why in failures.items():
         print(f"not submitted: {scene} {engine}: {why}", file=sys.stderr)
     tasks = [slurm.Task(_command(j, level, np_ranks, force), j.scene, j.engine, np_ranks,
-                        expected_wall_s(j, level)) for j in jobs]
+                        expected_wall_s(j, level), level) for j in jobs]
     report = slurm.python_argv("report", "--level", level, *(scenes or []))
-    try:
-        sub = slurm.submit(tasks, level, f"powderbench-compare-{level}",
-                           options or slurm.ClusterOptions(), report, wait=wait)
-    except slurm.SlurmError as err:
-        print(f"ERROR --executor slurm: {err}", file=sys.stderr)
-        return 2
-    print(f"submitted {len(tasks)} runs as array job {sub.array_job}, the report as job "
-          f"{sub.report_job} (after the array); `powderbench status` shows them; "
-          f"scripts and logs in {sub.folder}")
-    if not wait:
-        return 0
-    states = slurm.job_states(sub.array_job)
-    bad = {k: v for k, v in states.items() if v != "COMPLETED"}
-    for k, v in sorted(bad.items()):
-        print(f"task {k}: {v}", file=sys.stderr)
-    return 1 if bad or failures else 0
+    rc = slurm.submit_and_tell(tasks, level, f"powderbench-compare-{level}",
+                               options or slurm.ClusterOptions(), report, wait)
+    return rc or (1 if failures and wait else 0)

@@ -225,3 +225,31 @@ def main(argv: list[str] | None = None) -> int:
 
 if __name__ == "__main__":
     sys.exit(main())
+
+
+# ---------------------------------------------------------------------------- on Slurm
+def sweep_on_slurm(scene_names, engines=ENGINES, force: bool = False, np_ranks: int = 1,
+                   options=None, wait: bool = False) -> int:
+    """Every rung as a task of one job array, the trade-off report as a job after it."""
+    from .. import slurm
+    tasks, notes = plan(scene_names, engines)
+    for note in notes:
+        print(note, file=sys.stderr)
+    out = []
+    for t in tasks:
+        r = t.rung
+        wall = _last_wall_s(RESULTS / r.scene_name / r.engine / r.level_name)
+        out.append(slurm.Task(_command(t, force, np_ranks), r.scene_name, r.engine, np_ranks,
+                              wall, r.level_name))
+    report = slurm.python_argv("tradeoff", "--report-only", *scene_names)
+    return slurm.submit_and_tell(out, "ladder", "powderbench-tradeoff", options or
+                                 slurm.ClusterOptions(), report, wait) if out else 1
+
+
+def _last_wall_s(directory: Path) -> float:
+    """The wall time the rung's run took last time (any status), NaN if it never ran."""
+    from ..runs import RunRecord
+    try:
+        return RunRecord.read(directory).wall_s or float("nan")
+    except (OSError, ValueError, TypeError):
+        return float("nan")
