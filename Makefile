@@ -39,7 +39,7 @@ doctor validate explain: venv
 clean:
 	rm -rf build results reports
 
-## compare: every scene through both engines (valid results reused), then reports/
+## compare: every scene through every engine (valid results reused), then reports/
 ##   make compare [FIDELITY=smoke|standard|fine] [FORCE=1] [JOBS=2] [NP=1]
 FIDELITY ?= standard
 JOBS ?= 2
