@@ -33,6 +33,16 @@ MASS_BALANCE_LIMIT = 1e-3
 ALPHA_SLACK = 0.01
 
 
+def model_tolerances(flow: float, bed: float, steps: float, simulated: float) -> dict:
+    """The smoke bands of a model engine: relative ones for the flow metrics (drained
+    share, Eq 39 rate), the bed heights, the step count and the simulated time; the mass
+    balance as an upper limit; the size exact."""
+    return {"drained_fraction": (flow, "band"), "rate_kg_s": (flow, "band"),
+            "bed_mean_m": (bed, "band"), "bed_median_m": (bed, "band"),
+            "mass_balance_error": (0.0, "max"), "size": (0.0, "band"),
+            "steps": (steps, "band"), "simulated_s": (simulated, "band")}
+
+
 class NotApplicable(Exception):
     """The engine has no valid model of the scene: neither refused input nor a failure."""
 

@@ -5,25 +5,20 @@ from __future__ import annotations
 
 import math
 
-from ..engines import ALPHA_SLACK, Engine
+from ..engines import ALPHA_SLACK, Engine, model_tolerances
 from ..runs.record import RunRecord
 from ..scenes import Scene
 from . import runner
 
 
 class ContinuumEngine(Engine):
-    name = "continuum"
-    label = "continuum"
-    size_unit = "cells"
-    throughput_unit = "cell-steps/CPU s"
+    name = label = "continuum"
+    size_unit, throughput_unit = "cells", "cell-steps/CPU s"
     color, marker = "#1f77b4", "o"
     RefusedScene = runner.RefusedScene
     # 3% flow, 2% bed: the same binary and inputs give the same numbers; the bands absorb a
     # different CPU or libm, which granular flow amplifies. Steps: adaptive Courant step.
-    tolerances = {"drained_fraction": (0.03, "band"), "rate_kg_s": (0.03, "band"),
-                  "bed_mean_m": (0.02, "band"), "bed_median_m": (0.02, "band"),
-                  "mass_balance_error": (0.0, "max"), "size": (0.0, "band"),
-                  "steps": (0.05, "band"), "simulated_s": (1e-4, "band")}
+    tolerances = model_tolerances(flow=0.03, bed=0.02, steps=0.05, simulated=1e-4)
 
     def absolute_tolerance(self, metric: str, row: dict) -> float:
         return 1e-5 if metric == "drained_fraction" else 0.0

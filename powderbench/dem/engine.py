@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-from ..engines import Engine
+from ..engines import Engine, model_tolerances
 from ..runs.record import RunRecord
 from ..scenes import Scene
 from . import runner
@@ -14,19 +14,14 @@ from .physics import DemOptions
 
 
 class DemEngine(Engine):
-    name = "dem"
-    label = "DEM"
-    size_unit = "particles"
-    throughput_unit = "particle-steps/CPU s"
+    name, label = "dem", "DEM"
+    size_unit, throughput_unit = "particles", "particle-steps/CPU s"
     color, marker = "#d62728", "s"
     options = {"dt_fraction": "time step as a fraction of the Rayleigh time (default 0.2)"}
     RefusedScene = runner.RefusedScene
     # 5% flow, 3% bed: collisions amplify rounding faster than the continuum; steps: a
     # fixed step, the fill's length varies
-    tolerances = {"drained_fraction": (0.05, "band"), "rate_kg_s": (0.05, "band"),
-                  "bed_mean_m": (0.03, "band"), "bed_median_m": (0.03, "band"),
-                  "mass_balance_error": (0.0, "max"), "size": (0.0, "band"),
-                  "steps": (0.02, "band"), "simulated_s": (1e-3, "band")}
+    tolerances = model_tolerances(flow=0.05, bed=0.03, steps=0.02, simulated=1e-3)
 
     def absolute_tolerance(self, metric: str, row: dict) -> float:
         if metric == "drained_fraction":     # two particles' worth
