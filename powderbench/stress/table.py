@@ -12,6 +12,7 @@ from pathlib import Path
 import pandas as pd
 
 from ..paths import REPORTS
+from ..reporting import markdown_table
 from .runner import STRESS_ROOT, Observed
 
 COLUMNS = ["case", "engine", "scene", "what", "expected", "observed", "met",
@@ -64,15 +65,6 @@ def collect(root: Path = STRESS_ROOT) -> list[Observed]:
     return sorted(found, key=lambda o: (order.get(o.case, len(order)), o.case))
 
 
-def markdown(table: pd.DataFrame) -> str:
-    def cell(v) -> str:
-        return str(v).replace("|", "\\|")
-    head = "| " + " | ".join(table.columns) + " |"
-    rule = "|" + "|".join("---" for _ in table.columns) + "|"
-    body = ["| " + " | ".join(cell(v) for v in row) + " |" for row in table.itertuples(index=False)]
-    return "\n".join([head, rule, *body])
-
-
 def write(observations: list[Observed] | None = None, out: Path = REPORTS) -> pd.DataFrame:
     """Write reports/stability.md and stability.csv (full messages in the CSV); return
     the table."""
@@ -89,6 +81,6 @@ def write(observations: list[Observed] | None = None, out: Path = REPORTS) -> pd
             + ". Bounds: "
             "0 <= alpha <= alphaMax + 0.01, Theta >= 0, no NaN/Inf, mass balance < 1e-3 "
             "(continuum); exact particle count balance (DEM). Written by `powderbench stress`; "
-            "full messages in stability.csv.", "", markdown(short), ""]
+            "full messages in stability.csv.", "", markdown_table(short), ""]
     (out / "stability.md").write_text("\n".join(text))
     return full
