@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import signal
 import sys
 
@@ -25,11 +26,16 @@ def _run_options() -> dict[str, tuple[list[str], str]]:
     return out
 
 
-def _version() -> str:
-    from . import __version__
-    from .runs.provenance import git_state
-    commit, clean = git_state()
-    return f"powderbench {__version__} (commit {commit}{'' if clean in (True, None) else ', modified'})"
+class _Version(argparse.Action):
+    """--version, asking git for the commit only when it is given."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from . import __version__
+        from .runs.provenance import git_state
+        commit, clean = git_state()
+        print(f"powderbench {__version__} (commit {commit}"
+              f"{'' if clean in (True, None) else ', modified'})")
+        parser.exit()
 
 
 def _complain(text: str) -> None:
@@ -205,7 +211,7 @@ def cmd_report(args: argparse.Namespace) -> int:
 def cmd_archive(args: argparse.Namespace) -> int:
     """Copy complete, current runs of results/ into benchmarks/ (committed), or rerun one
     archived run and compare (--verify)."""
-    from .paths import REPO, RESULTS
+    from .paths import RESULTS, shown
     from .runs import archive
     if args.verify:
         from .comparisons import verify
@@ -214,7 +220,7 @@ def cmd_archive(args: argparse.Namespace) -> int:
         return 0 if verdicts and all(v.ok for v in verdicts) else 1
     dirs = archive.runs_below(RESULTS, args.scenes or None, args.level)
     if not dirs:
-        print(f"nothing to archive: no run.json below {RESULTS.relative_to(REPO)}/"
+        print(f"nothing to archive: no run.json below {shown(RESULTS)}/"
               + (f" for {', '.join(args.scenes)}" if args.scenes else "")
               + (f" at level {args.level}" if args.level else ""))
         return 1
@@ -225,7 +231,7 @@ def cmd_archive(args: argparse.Namespace) -> int:
         print(f"{o.action:<9} {d.relative_to(RESULTS)}" + (f": {o.why}" if o.why and o.action == "refused" else ""))
     size = archive.size_bytes()
     over = size > archive.BUDGET_BYTES
-    print(f"{archive.root().relative_to(REPO) if archive.root().is_relative_to(REPO) else archive.root()}/: "
+    print(f"{shown(archive.root())}/: "
           f"{size / 1e6:.2f} MB of the {archive.BUDGET_BYTES / 1e6:.0f} MB budget"
           + (" (OVER: tests/unit/test_archive.py fails)" if over else "")
           + "; commit it with `git add benchmarks`")
@@ -243,14 +249,17 @@ def cmd_stress(args: argparse.Namespace) -> int:
         return 2
     if args.executor == "slurm":
         from . import slurm
-        tasks = [slurm.Task(slurm.python_argv("stress", "--case", c.id, *(["--force"] if args.force
-                                                                          else [])),
-                            c.scene, c.engine) for c in cases]
+        force = ["--force"] if args.force else []
+        tasks = [slurm.Task(slurm.python_argv("stress", "--case", c.id, "--no-table", *force),
+                            c.scene, c.engine, expected_s=slurm.DEFAULT_EXPECTED_S.get(c.level, math.nan))
+                 for c in cases]
         # the table job finds every case's observation recorded and reuses it
         report = slurm.python_argv("stress", *[a for c in cases for a in ("--case", c.id)])
         return slurm.submit_and_tell(tasks, "smoke", "powderbench-stress", slurm.options_from(args),
                                      report, args.wait)
     observed = runner.run_matrix(cases, force=args.force)
+    if args.no_table:
+        return 1 if any(not o.passes for o in observed) else 0
     frame = table.write(table.collect())
     shown = frame[frame["case"].isin([c.id for c in cases])]
     with __import__("pandas").option_context("display.max_colwidth", 60, "display.width", 200):
@@ -359,7 +368,8 @@ def cmd_orifice(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="powderbench", description=__doc__)
-    parser.add_argument("--version", action="version", version=_version())
+    parser.add_argument("--version", action=_Version, nargs=0,
+                        help="print the release and the commit, then exit")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("validate", help="check scene files before any compute is spent")
     p.add_argument("scenes", nargs="*", help="scene files or shipped scene names (default: all)")
@@ -439,6 +449,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--case", action="append", default=[], metavar="ID",
                    help="run only this case (repeatable)")
     p.add_argument("--force", action="store_true", help="rerun even recorded cases")
+    p.add_argument("--no-table", action="store_true",
+                   help="record the cases' observations only (a Slurm task; the table job "
+                        "writes reports/stability.*)")
     slurm_options(p)
     p.set_defaults(func=cmd_stress)
     p = sub.add_parser("bench-overhead", help="wall-time ratio: project solver + user library "

@@ -33,6 +33,14 @@ MASS_BALANCE_LIMIT = 1e-3
 ALPHA_SLACK = 0.01
 
 
+def number(x) -> float:
+    """A run.json value as a float; NaN where it is missing or not a number."""
+    try:
+        return float(x) if x is not None else math.nan
+    except (TypeError, ValueError):
+        return math.nan
+
+
 def model_tolerances(flow: float, bed: float, steps: float, simulated: float) -> dict:
     """The smoke bands of a model engine: relative ones for the flow metrics (drained
     share, Eq 39 rate), the bed heights, the step count and the simulated time; the mass
@@ -119,8 +127,8 @@ class Engine:
 
     def full_run(self, record: RunRecord, scene: Scene) -> tuple[float, str]:
         """(CPU s, rule) of the whole operation (operations.run_time_s) at this run's size."""
-        sim = record.simulated_s or 0.0
-        per_sim = record.cpu_s / sim if sim > 0 else math.nan
+        sim = number(record.simulated_s)
+        per_sim = number(record.cpu_s) / sim if sim > 0 else math.nan
         return (per_sim * scene.operations.run_time_s,
                 f"this level's CPU s per simulated s x operations.run_time_s = "
                 f"{scene.operations.run_time_s:g} s (same size)")

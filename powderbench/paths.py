@@ -13,5 +13,11 @@ BUILD_BIN = BUILD / "bin"                   # the project's own solver and utili
 BUILD_LIB = BUILD / "lib"                   # the project's OpenFOAM user library
 PROJECT_SOLVER = BUILD_BIN / "twoPhaseEulerFoam"
 USER_LIBRARY = BUILD_LIB / "libpowderbenchGranular.so"
-RESULTS = Path(os.environ.get("POWDERBENCH_RESULTS") or REPO / "results")  # <scene>/<engine>/<level>/
-REPORTS = Path(os.environ.get("POWDERBENCH_REPORTS") or REPO / "reports")
+RESULTS = Path(os.environ.get("POWDERBENCH_RESULTS") or REPO / "results").resolve()  # <scene>/<engine>/<level>/
+REPORTS = Path(os.environ.get("POWDERBENCH_REPORTS") or REPO / "reports").resolve()
+
+
+def shown(path: Path) -> str:
+    """A path as messages print it: inside the checkout relative to it, else whole."""
+    path = Path(path)
+    return str(path.relative_to(REPO)) if path.is_relative_to(REPO) else str(path)

@@ -97,10 +97,18 @@ def array_script(tasks: list[Task], folder: Path, name: str, minutes: int,
     lines += [f"#SBATCH --partition={options.partition}"] if options.partition else []
     lines += [f"#SBATCH --account={options.account}"] if options.account else []
     lines += [f"#SBATCH {x}" for x in options.extra]
+    lines += [f"export {k}={shlex.quote(v)}" for k, v in _roots().items()]
     lines += ["# the task's command replaces this shell, so Slurm's SIGTERM reaches the run",
               f"mapfile -t RUNS < {shlex.quote(str(folder / 'runs.txt'))}",
               'eval "exec ${RUNS[$SLURM_ARRAY_TASK_ID]}"', ""]
     return "\n".join(lines)
+
+
+def _roots() -> dict[str, str]:
+    """The results and report roots a job must use: stated in its script, so that a site
+    which does not export the submitting shell's environment still writes where `status`
+    reads."""
+    return {"POWDERBENCH_RESULTS": str(paths.RESULTS), "POWDERBENCH_REPORTS": str(paths.REPORTS)}
 
 
 def submit(tasks: list[Task], level: str, name: str, options: ClusterOptions = ClusterOptions(),
@@ -119,17 +127,18 @@ def submit(tasks: list[Task], level: str, name: str, options: ClusterOptions = C
     script = folder / "array.sh"
     script.write_text(array_script(tasks, folder, name, minutes, options))
     array_id = _sbatch([str(script)])
-    report_id = None
+    sub = Submission(name, level, str(folder), array_id, None,
+                     [dict(asdict(t), index=i) for i, t in enumerate(tasks)], stamp)
+    sub.write()        # before the report job: the array runs whatever happens to that
     if report_argv:
         extra = [f"--partition={options.partition}"] if options.partition else []
         extra += [f"--account={options.account}"] if options.account else []
-        report_id = _sbatch([f"--job-name={name}-report", f"--dependency=afterany:{array_id}",
-                             f"--output={folder}/report.out", f"--chdir={paths.REPO}", "--ntasks=1",
-                             "--time=30", *extra, *(["--wait"] if wait else []),
-                             f"--wrap={shlex.join(report_argv)}"], wait=wait)
-    sub = Submission(name, level, str(folder), array_id, report_id,
-                     [dict(asdict(t), index=i) for i, t in enumerate(tasks)], stamp)
-    sub.write()
+        env = " ".join(f"{k}={shlex.quote(v)}" for k, v in _roots().items())
+        sub.report_job = _sbatch([f"--job-name={name}-report", f"--dependency=afterany:{array_id}",
+                                  f"--output={folder}/report.out", f"--chdir={paths.REPO}",
+                                  "--ntasks=1", "--time=30", *extra, *(["--wait"] if wait else []),
+                                  f"--wrap=env {env} {shlex.join(report_argv)}"], wait=wait)
+        sub.write()
     return sub
 
 

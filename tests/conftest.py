@@ -1,15 +1,17 @@
 """The suite's runs and reports go to roots of its own below build/ (git-ignored, kept
 between suite runs so a second `make test` reuses its smoke runs), never into the user's
-results/ or reports/; the session fails if those changed while it ran."""
+results/ or reports/; the session fails if those changed while it ran (so run no study in
+the same checkout while the suite runs)."""
 import os
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-# set before any powderbench module is imported: paths.py reads them once
-os.environ.setdefault("POWDERBENCH_RESULTS", str(REPO / "build" / "test-results"))
-os.environ.setdefault("POWDERBENCH_REPORTS", str(REPO / "build" / "test-reports"))
+# set before any powderbench module is imported (paths.py reads them once), whatever the
+# shell exported: a user's own roots (e.g. results on scratch) are never the suite's
+os.environ["POWDERBENCH_RESULTS"] = str(REPO / "build" / "test-results")
+os.environ["POWDERBENCH_REPORTS"] = str(REPO / "build" / "test-reports")
 USER_ROOTS = (REPO / "results", REPO / "reports")
 
 

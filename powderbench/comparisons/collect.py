@@ -103,7 +103,7 @@ def find_runs(level: str, scenes: list[str] | None = None, root: Path = RESULTS,
     stored = archive.for_results(root)
     out = []
     for scene in names:
-        asked, unfit = _asked(scene)
+        asked, unfit = _asked(scene, level)
         for engine in names_of_engines:
             base = root / scene / engine / level
             if engine in unfit:
@@ -134,12 +134,15 @@ def find_runs(level: str, scenes: list[str] | None = None, root: Path = RESULTS,
     return out
 
 
-def _asked(scene_name: str) -> tuple[dict[str, list[str]], dict[str, str]]:
-    """({engine: the variant names a shipped scene asks of it}, {engine: why it has no valid
-    model of the scene}); empty for a scene that does not load (its runs are still listed)."""
+def _asked(scene_name: str, level: str) -> tuple[dict[str, list[str]], dict[str, str]]:
+    """({engine: the variant names a shipped scene asks of it at `level`}, {engine: why it
+    has no valid model of the scene}); empty for a scene that does not load (its runs are
+    still listed) and at a level the scene file does not define (a ladder rung's)."""
     try:
         scene = load_scene(scene_name)
     except (SceneError, FileNotFoundError):
+        return {}, {}
+    if level not in scene.levels:
         return {}, {}
     unfit = {e: why for e in ENGINES if (why := engines.get(e).not_applicable(scene))}
     return {e: variant_names(e, scene) for e in ENGINES if e not in unfit}, unfit
@@ -223,7 +226,8 @@ def run_row(run: Run) -> dict:
            "run_commit": made_commit}
     if scene is None:
         return row
-    row["own"] = run.key in own_keys(scene)
+    # an engine's "not applicable" stands for every case the scene asks for
+    row["own"] = run.key in own_keys(scene) or run.status == engines.NOT_APPLICABLE
     f, a = vibration_of(scene, run.variant)
     engine = engines.get(run.engine)
     row.update(frequency_Hz=f if (f and a) else math.nan,

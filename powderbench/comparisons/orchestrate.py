@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 from .. import engines
 from ..engines import NAMES as ENGINES, variant_names
-from ..paths import REPO, REPORTS
+from ..paths import REPO, REPORTS, shown
 from ..scenes import Scene, SceneError, load_scene, shipped_scenes
 
 #: wall-clock budgets of `make compare` on 2 cores
@@ -151,7 +151,7 @@ def run_jobs(jobs: list[Job], level: str, np_ranks: int = 1, force: bool = False
                 credit(id(job), job, job.runs)
                 mark = "[green]ok" if job.rc == 0 else f"[red]FAILED (exit {job.rc})"
                 console.print(f"[{done[0]}/{total}] {mark}[/] {job.name}: {job.seconds:.0f} s "
-                              f"[dim]({logs.relative_to(REPO)}/{job.engine}_{job.scene}.log)[/]")
+                              f"[dim]({shown(logs)}/{job.engine}_{job.scene}.log)[/]")
                 bar.update(lanes[w], description=f"worker {w + 1}", completed=1.0, count="",
                            info="idle")
 
@@ -241,7 +241,7 @@ def compare(level: str, scenes: list[str] | None = None, force: bool = False, np
         console.print(f"{'[red]' if over else '[green]'}make compare {level}: {wall / 60:.1f} min wall"
                       f"{note}[/]")
     for p in paths:
-        console.print(f"wrote {p.relative_to(REPO)}")
+        console.print(f"wrote {shown(p)}")
     failed = [j for j in jobs if j.rc not in (0, None)]
     if failed:
         console.print(f"[red]{len(failed)} of {len(jobs)} scene runs failed[/] (shown as failed in "

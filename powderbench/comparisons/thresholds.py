@@ -42,7 +42,7 @@ import pandas as pd
 
 from .. import engines
 from ..engines import MASS_BALANCE_LIMIT
-from ..paths import REPO, RESULTS
+from ..paths import REPO, RESULTS, shown
 from ..runs import provenance
 from ..scenes import shipped_scenes
 from . import collect
@@ -283,7 +283,7 @@ def main(argv: list[str] | None = None) -> int:
     print(side_by_side(old, new))
     for s in skipped:
         print(f"not baselined: {s}")
-    print(f"\nwrote {args.file.relative_to(REPO) if args.file.is_relative_to(REPO) else args.file}: "
+    print(f"\nwrote {shown(args.file)}: "
           f"{len(new)} thresholds; review with `git diff {args.file.name}` and commit it")
     return 0
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import math
 
-from ..engines import ALPHA_SLACK, Engine, model_tolerances
+from .. import engines
+from ..engines import Engine, model_tolerances, number as _number
 from ..runs.record import RunRecord
 from ..scenes import Scene
 from . import runner
@@ -42,10 +43,11 @@ class ContinuumEngine(Engine):
         problems = []
         lo, hi = b.get("alpha_min", math.nan), b.get("alpha_max", math.nan)
         tmin = b.get("theta_min", math.nan)
-        parts = [f"alpha [{lo:.3g}, {hi:.4g}] (<= {alpha_max + ALPHA_SLACK:g})", f"Theta min {tmin:.3g}"]
+        slack = engines.ALPHA_SLACK     # read here: a stress knob may set it for one case
+        parts = [f"alpha [{lo:.3g}, {hi:.4g}] (<= {alpha_max + slack:g})", f"Theta min {tmin:.3g}"]
         if b.get("nan_seen") or not all(map(math.isfinite, (lo, hi, tmin))):
             problems.append("NaN/Inf")
-        if lo < 0 or hi > alpha_max + ALPHA_SLACK:
+        if lo < 0 or hi > alpha_max + slack:
             problems.append("alpha out of range")
         if tmin < 0:
             problems.append("Theta < 0")
@@ -59,9 +61,8 @@ class ContinuumEngine(Engine):
         return float(record.cells) if record.cells else math.nan
 
     def throughput(self, record: RunRecord) -> float:
-        if record.cells and record.cpu_s > 0:
-            return record.cells * record.steps / record.cpu_s
-        return math.nan
+        cpu = _number(record.cpu_s)
+        return record.cells * (record.steps or 0) / cpu if record.cells and cpu > 0 else math.nan
 
     def vibration_model(self, record: RunRecord, frequency_Hz) -> str:
         return record.extra.get("vibration_model") or ""

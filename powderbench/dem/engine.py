@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-from ..engines import Engine, model_tolerances
+from ..engines import Engine, model_tolerances, number
 from ..runs.record import RunRecord
 from ..scenes import Scene
 from . import runner
@@ -65,12 +65,11 @@ class DemEngine(Engine):
         return float(record.particles) if record.particles else math.nan
 
     def throughput(self, record: RunRecord) -> float:
-        measured = record.extra.get("particle_steps_per_cpu_s")
-        if measured and measured > 0:
-            return float(measured)
-        if record.particles and record.cpu_s > 0:
-            return record.particles * record.steps / record.cpu_s
-        return math.nan
+        measured = number(record.extra.get("particle_steps_per_cpu_s"))
+        if measured > 0:
+            return measured
+        cpu = number(record.cpu_s)
+        return record.particles * (record.steps or 0) / cpu if record.particles and cpu > 0 else math.nan
 
     def depth_m(self, record: RunRecord, scene: Scene) -> float:
         return self._facts(record).get("slab_depth_m") or super().depth_m(record, scene)

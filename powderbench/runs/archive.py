@@ -55,11 +55,19 @@ def root() -> Path:
     return _ROOT[-1]
 
 
+def disabled() -> bool:
+    """POWDERBENCH_NO_ARCHIVE=1: runs neither reuse nor read archived runs (a results root
+    that must hold only what was run into it, e.g. the Slurm tests')."""
+    return os.environ.get("POWDERBENCH_NO_ARCHIVE", "") not in ("", "0")
+
+
 def for_results(results_root: Path) -> Path | None:
     """The archive that backs a results root: the one an archive_under() block names, else
     benchmarks/ for the default results/; none for a results root of a caller's own (the
     stress matrix, --verify, any results_under() block), which sees only what it wrote."""
     from .record import _ROOT as results_roots
+    if disabled():
+        return None
     if len(_ROOT) > 1:
         return root()
     return root() if Path(results_root) == RESULTS and results_roots[-1] == RESULTS else None
@@ -169,7 +177,9 @@ def reuse(out: Path, same: Callable[[RunRecord], bool]) -> RunRecord | None:
     the archive holds a complete run there that `same` (the runner's own test of scene,
     code, level and options) accepts, its run.json and timeseries.csv are copied into
     `out` and the record returned; else None. Runs into a results root of a caller's own
-    (stress matrix, --verify, tests) never take an archived run."""
+    (stress matrix, --verify) never take an archived run, nor any when disabled()."""
+    if disabled():
+        return None
     try:
         rel = Path(out).resolve().relative_to(RESULTS.resolve())
     except ValueError:

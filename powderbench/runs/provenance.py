@@ -25,8 +25,10 @@ SCHEMA_VERSION = 2
 #: engines share scenes/geometry/runs code, but neither includes the other's package, so
 #: a change to one engine marks only that engine's runs stale.
 ENGINE_PACKAGES = {"continuum": ("continuum", "scenes", "geometry", "runs"),
-                   "dem": ("dem", "geometry", "runs"),
-                   "analytic": ("analytic", "scenes", "geometry", "runs")}
+                   "dem": ("dem", "geometry", "runs")}
+#: what any other engine's result is made by: its own package powderbench/<name>/ and the
+#: shared scene, geometry and run code
+OTHER_ENGINE_PACKAGES = ("scenes", "geometry", "runs")
 #: files outside the Python packages that make a continuum result: the C++ user library,
 #: solver overlay and utilities (sources and wmake lists), and the scripts that build
 #: them and set the run environment
@@ -47,15 +49,18 @@ _GENERATED = ("lnInclude",)
 
 #: the Debian packages whose versions each engine's run records
 ENGINE_DEBIAN_PACKAGES = {"continuum": ("openfoam", "libopenfoam", "openmpi-bin"),
-                          "dem": ("liggghts", "openmpi-bin"),
-                          "analytic": ()}
+                          "dem": ("liggghts", "openmpi-bin")}
 
 
 def engine_sources(engine: str, repo: Path = REPO) -> list[Path]:
     """The source files whose content makes `engine`'s result, in a fixed order."""
-    if engine not in ENGINE_PACKAGES:
-        raise ValueError(f"engine = {engine!r}: allowed {', '.join(ENGINE_PACKAGES)}")
-    files = [p for pkg in ENGINE_PACKAGES[engine]
+    packages = ENGINE_PACKAGES.get(engine)
+    if packages is None:
+        if not (repo / "powderbench" / engine).is_dir():
+            raise ValueError(f"engine = {engine!r}: no package powderbench/{engine}/ "
+                             f"(known: {', '.join(ENGINE_PACKAGES)})")
+        packages = (engine, *OTHER_ENGINE_PACKAGES)
+    files = [p for pkg in packages
              for p in sorted((repo / "powderbench" / pkg).rglob("*.py"))]
     if engine == "continuum":
         for tree in CONTINUUM_TREES:

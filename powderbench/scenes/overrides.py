@@ -34,7 +34,7 @@ def _parent(data: dict, dotted: str) -> tuple[dict | list, str | int]:
     for k in keys[:-1]:
         node = node[int(k)] if k.isdigit() else node[k]
     last = keys[-1]
-    return node, (int(last) if last.isdigit() else last)
+    return node, (int(last) if last.isdigit() and isinstance(node, list) else last)
 
 
 def get_field(data: dict, dotted: str):

@@ -15,7 +15,7 @@ import pandas as pd
 
 from ..comparisons import collect
 from .. import engines
-from ..paths import REPO, REPORTS, RESULTS
+from ..paths import REPORTS, RESULTS, shown
 from ..reporting import (footer, html_gallery, html_page_start, html_table, length_text,
                          markdown_table, pyplot, rate_text, seconds_text, sig)
 from . import analysis, c0_transfer, closures, orifice, snapshots
@@ -130,8 +130,8 @@ def rung_rows(st: SceneTradeoff) -> pd.DataFrame:
         refs = {k: analysis.all_references(st.scene, k, engine, st.ladders) for k in keys}
         for r in lad.results:
             row = {"engine": engine, "level": r.level_text, "status": r.status,
-                   "size": (f"{r.size:,.0f} cells" if engine == "continuum" else
-                            f"{r.size:,.0f} particles") if math.isfinite(r.size) else "–",
+                   "size": (f"{r.size:,.0f} {engines.get(engine).size_unit}"
+                            if math.isfinite(r.size) else "–"),
                    "h": sig(r.h, 3),
                    "time step": sig(r.record.time_step_s) + " s" if r.record and r.record.time_step_s else "–",
                    "simulated": seconds_text(r.simulated_s), "CPU": seconds_text(r.cpu_s)}
@@ -191,7 +191,7 @@ def tradeoff_figure(st: SceneTradeoff, stamp: str, out: Path) -> Path | None:
         return None
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.2, 4.8))
-    for engine in ("continuum", "dem"):
+    for engine in engines.models():
         mine = [p for p in pts if p.engine == engine]
         if not mine:
             continue
@@ -441,5 +441,5 @@ def main(scenes=TRADEOFF_SCENES, wall_s: float | None = None) -> int:
     for st in results:
         print("  " + st.recommendation)
     for p in paths:
-        print(f"wrote {p.relative_to(REPO)}")
+        print(f"wrote {shown(p)}")
     return 0

@@ -9,6 +9,7 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from .. import engines
 from ..comparisons import metrics
 from ..comparisons.collect import read_run
 from ..paths import REPO
@@ -56,9 +57,7 @@ def rate_depth_m(run) -> float:
     scene = load_scene(run.scene)
     if scene.geometry.kind != "slot_hopper":
         return 1.0
-    if run.engine == "dem":
-        return run.record.extra.get("dem", {}).get("slab_depth_m") or 1.0
-    return getattr(scene.geometry, "depth_m", 1.0)
+    return engines.get(run.engine).depth_m(run.record, scene)
 
 
 def source_text(origins: list[str], stale: list[str]) -> str:

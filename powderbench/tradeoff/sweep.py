@@ -26,7 +26,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..paths import REPO, REPORTS, RESULTS
+from ..paths import REPO, REPORTS, RESULTS, shown
 from ..scenes import SceneError, load_scene
 from .rungs import ENGINES, Rung, has_ladder, rungs
 
@@ -140,7 +140,7 @@ def run_tasks(tasks: list[Task], jobs: int = 1, force: bool = False, np_ranks: i
                 print(f"[{done[0]}/{len(tasks)}] {task.status:<11} {task.rung.label} "
                       f"({task.rung.knob} = {task.rung.value:g}): CPU {task.cpu_s:.0f} s, "
                       f"{task.seconds:.0f} s wall" + (f" — {task.message}" if task.message else "")
-                      + f"  [{task.log.relative_to(REPO)}]", file=out, flush=True)
+                      + f"  [{shown(task.log)}]", file=out, flush=True)
 
     threads = [threading.Thread(target=worker, daemon=True) for _ in range(max(1, jobs))]
     for t in threads:
@@ -191,14 +191,14 @@ def sweep(scene_names, engines=ENGINES, jobs: int = 1, force: bool = False,
 
 # ------------------------------------------------------------------------ the child
 def _run_one(scene_name: str, engine: str, index: int, force: bool, np_ranks: int) -> int:
-    from ..engines import engine as _engine
+    from .. import engines
     scene = load_scene(scene_name)
     rung = rungs(scene, engine)[index]
-    run_scene, refused = _engine(engine)
+    runner = engines.get(engine)
     print(f"{rung.label}: {rung.knob} = {rung.value:g}, h = {rung.h:.6g} ({rung.h_rule})", flush=True)
     try:
-        records = run_scene(rung.scene, rung.level_name, np_ranks, force=force)
-    except refused as err:
+        records = runner.run(rung.scene, rung.level_name, np_ranks, force=force)
+    except runner.RefusedScene as err:
         print(f"REFUSED {rung.label}: {err}", flush=True)
         return 2
     for rec in records:
@@ -242,7 +242,8 @@ def sweep_on_slurm(scene_names, engines=ENGINES, force: bool = False, np_ranks: 
         out.append(slurm.Task(_command(t, force, np_ranks), r.scene_name, r.engine, np_ranks,
                               wall, r.level_name))
     report = slurm.python_argv("tradeoff", "--report-only", *scene_names)
-    return slurm.submit_and_tell(out, "ladder", "powderbench-tradeoff", options or
+    # a rung is a level built from the standard one: its default time when it never ran
+    return slurm.submit_and_tell(out, "standard", "powderbench-tradeoff", options or
                                  slurm.ClusterOptions(), report, wait) if out else 1
 
 

@@ -46,7 +46,7 @@ def test_runs_on_slurm_equal_the_local_ones(cluster, tmp_path):
     for scene, engine in RUNS:       # the local runs (the suite's, reused when made already)
         local = _cli("run", scene, "--engine", engine, "--level", "smoke", env=os.environ)
         assert local.returncode == 0, local.stdout + local.stderr
-    env = dict(cluster, POWDERBENCH_RESULTS=str(tmp_path / "results"),
+    env = dict(cluster, POWDERBENCH_NO_ARCHIVE="1", POWDERBENCH_RESULTS=str(tmp_path / "results"),
                POWDERBENCH_REPORTS=str(tmp_path / "reports"))
     scenes = sorted({s for s, _ in RUNS})
     engines = [a for _, e in RUNS for a in ("--engine", e)]
@@ -80,7 +80,7 @@ def test_a_job_stopped_at_its_time_limit_resumes_on_resubmission(cluster, tmp_pa
     the same compare resumes it (the same started_utc) and completes it."""
     import json
     import time
-    env = dict(cluster, POWDERBENCH_RESULTS=str(tmp_path / "results"),
+    env = dict(cluster, POWDERBENCH_NO_ARCHIVE="1", POWDERBENCH_RESULTS=str(tmp_path / "results"),
                POWDERBENCH_REPORTS=str(tmp_path / "reports"))
     args = ("compare", "conical_hopper", "--level", "smoke", "--engine", "continuum",
             "--executor", "slurm")

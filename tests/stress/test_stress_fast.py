@@ -100,8 +100,11 @@ def test_a_complete_run_out_of_bounds_is_observed_as_such():
 def test_knobs_are_set_for_the_case_and_restored():
     import powderbench.engines as mod
     before = mod.ALPHA_SLACK
+    over = _continuum_record(alpha_max=0.7)          # 0.08 over alpha_max = 0.62
+    assert not runner.check_bounds(over, 0.62)[0]
     with runner.knobs({"powderbench.engines.ALPHA_SLACK": 0.5}):
         assert mod.ALPHA_SLACK == 0.5
+        assert runner.check_bounds(over, 0.62)[0]       # the bounds read the knob
     assert mod.ALPHA_SLACK == before
     with pytest.raises(AttributeError, match="no NO_SUCH_SETTING"):
         with runner.knobs({"powderbench.stress.runner.NO_SUCH_SETTING": 1}):
