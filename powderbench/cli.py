@@ -86,6 +86,23 @@ def cmd_explain(args: argparse.Namespace) -> int:
     return status
 
 
+def cmd_scene_schema(args: argparse.Namespace) -> int:
+    """The scene files' JSON schema (from the pydantic model), for editors that validate
+    TOML against one (e.g. taplo, Even Better TOML)."""
+    import json
+    from .scenes.schema import Scene
+    schema = Scene.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    text = json.dumps(schema, indent=2) + "\n"
+    if args.output == "-":
+        sys.stdout.write(text)
+    else:
+        from pathlib import Path
+        Path(args.output).write_text(text)
+        print(f"wrote {args.output}")
+    return 0
+
+
 def cmd_doctor(args: argparse.Namespace) -> int:
     from .doctor import run_checks
     checks = run_checks()
@@ -374,6 +391,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="check scene files before any compute is spent")
     p.add_argument("scenes", nargs="*", help="scene files or shipped scene names (default: all)")
     p.set_defaults(func=cmd_validate)
+    p = sub.add_parser("scene-schema", help="write the scene files' JSON schema (for editors)")
+    p.add_argument("output", nargs="?", default="-", help="file to write (default: stdout)")
+    p.set_defaults(func=cmd_scene_schema)
     p = sub.add_parser("explain", help="print the models each engine will use, and why")
     p.add_argument("scenes", nargs="*", help="scene files or shipped scene names (default: all)")
     p.set_defaults(func=cmd_explain)

@@ -28,3 +28,23 @@ def test_an_invalid_scene_goes_to_stderr(capsys, tmp_path):
     assert main(["validate", str(bad)]) == 1
     out, err = capsys.readouterr()
     assert err.startswith("INVALID") and not out
+
+
+def test_scene_schema_describes_every_shipped_scene(tmp_path):
+    """The JSON schema `scene-schema` writes accepts the shipped scenes and names a field's
+    bounds and unit (jsonschema is not a dependency: the check reads the schema itself)."""
+    import json
+    import tomllib
+
+    from powderbench.scenes import shipped_scenes
+    out = tmp_path / "scene.schema.json"
+    assert main(["scene-schema", str(out)]) == 0
+    schema = json.loads(out.read_text())
+    assert set(schema["required"]) <= {"name", "description", "source", "geometry", "powder",
+                                       "fill", "operations", "levels", "measure", "gas", "walls"}
+    for path in shipped_scenes():
+        data = tomllib.loads(path.read_text())
+        assert set(schema["required"]) <= set(data), path.name
+        assert set(data) <= set(schema["properties"]), path.name
+    powder = schema["$defs"]["Powder"]["properties"]["restitution"]
+    assert powder.get("exclusiveMinimum") == 0 and powder.get("maximum") == 1
