@@ -247,13 +247,16 @@ def run_matrix(cases: list[Case], force: bool = False, root: Path = STRESS_ROOT,
                echo=print) -> list[Observed]:
     """Every case in turn (one solver process at a time); a case's failure or crash is
     recorded and the next one runs."""
-    out = []
-    for i, case in enumerate(cases, 1):
-        echo(f"[{i}/{len(cases)}] {case.id} ({case.engine}, {case.scene}): {case.what}; "
+    from ..progress import Tally
+    out, tally = [], Tally(len(cases))
+    for case in cases:
+        echo(f"{case.id} ({case.engine}, {case.scene}): {case.what}; "
              f"expected {case.expect.text()}")
+        tally.started()
+        start = time.monotonic()
         obs = run_case(case, force=force, root=root)
         mark = {"met": "ok  ", "missed": "MISS", "known miss": "KNOWN",
                 "known miss now met": "NOW MET (drop its known note)"}[obs.verdict]
-        echo(f"    {mark} observed {obs.observed}: {obs.why}")
+        echo(f"    {mark} observed {obs.observed}: {obs.why}\n    {tally.finished(time.monotonic() - start)}")
         out.append(obs)
     return out

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..paths import REPO, REPORTS, RESULTS, shown
+from ..progress import Tally
 from ..scenes import SceneError, load_scene
 from .rungs import ENGINES, Rung, has_ladder, rungs
 
@@ -117,7 +118,7 @@ def run_tasks(tasks: list[Task], jobs: int = 1, force: bool = False, np_ranks: i
     # finest rungs first: they cost the most (the continuum's finest ~10x its coarsest),
     # and starting the long ones first keeps all `jobs` slots busy to the end
     queue = sorted(tasks, key=lambda t: -t.rung.index)
-    done = [0]
+    tally = Tally(len(tasks), jobs)
     t0 = time.monotonic()
 
     def worker() -> None:
@@ -127,6 +128,7 @@ def run_tasks(tasks: list[Task], jobs: int = 1, force: bool = False, np_ranks: i
                     return
                 task = queue.pop(0)
             start = time.monotonic()
+            tally.started()
             with open(task.log, "w") as log:
                 proc = subprocess.Popen(_command(task, force, np_ranks), cwd=REPO, stdout=log,
                                         stderr=subprocess.STDOUT,
@@ -136,11 +138,11 @@ def run_tasks(tasks: list[Task], jobs: int = 1, force: bool = False, np_ranks: i
             _read_back(task)
             record_provenance(task.rung)
             with lock:
-                done[0] += 1
-                print(f"[{done[0]}/{len(tasks)}] {task.status:<11} {task.rung.label} "
+                progress = tally.finished(task.seconds)
+                print(f"{task.status:<11} {task.rung.label} "
                       f"({task.rung.knob} = {task.rung.value:g}): CPU {task.cpu_s:.0f} s, "
                       f"{task.seconds:.0f} s wall" + (f" — {task.message}" if task.message else "")
-                      + f"  [{shown(task.log)}]", file=out, flush=True)
+                      + f"  [{shown(task.log)}]\n  {progress}", file=out, flush=True)
 
     threads = [threading.Thread(target=worker, daemon=True) for _ in range(max(1, jobs))]
     for t in threads:
