@@ -7,9 +7,10 @@ import math
 
 from .. import engines
 from ..engines import Engine, model_tolerances, number as _number
-from ..runs.record import RunRecord
+from ..runs.record import RunRecord, run_dir
 from ..scenes import Scene
 from . import runner
+from .foam import fatal_message
 
 
 class ContinuumEngine(Engine):
@@ -28,7 +29,34 @@ class ContinuumEngine(Engine):
         if options:
             raise self.RefusedScene(f"options {', '.join(sorted(options))}: the continuum "
                                     "engine takes none (set the scene's fields with --set)")
-        return runner.run_scene(scene, level, np_ranks, force=force, variant=variant)
+        try:
+            return runner.run_scene(scene, level, np_ranks, force=force, variant=variant)
+        except (self.RefusedScene, KeyboardInterrupt):
+            raise
+        except Exception as err:    # noqa: BLE001 - the runner's own code failed after the solver
+            return self._recorded_failure(scene, level, variant, err)
+
+    def _recorded_failure(self, scene, level, variant, err) -> list[RunRecord]:
+        """A solver that dies before its first output leaves the runner's readers nothing
+        to read: every variant it left "running" is recorded failed, with the solver's own
+        last lines, so that no record stays "running" and no traceback reaches the user."""
+        out = []
+        for name in self.variants(scene):
+            name = "_".join(filter(None, (variant, name))) or None
+            folder = run_dir(scene.name, self.name, level, name)
+            try:
+                record = RunRecord.read(folder)
+            except (OSError, ValueError, TypeError):
+                continue
+            if record.status == "running":
+                log = folder / "case" / "log.twoPhaseEulerFoam"
+                text = log.read_text(errors="replace") if log.exists() else ""
+                record.status = "failed"
+                record.message = (f"{fatal_message(text) if text else 'the solver wrote no log'}"
+                                  f"\n(then reading its outputs failed: {type(err).__name__}: {err})")
+                record.write(folder)
+            out.append(record)
+        return out
 
     def variants(self, scene: Scene) -> list[str]:
         return [v.name or "" for v in runner.variants(scene)]

@@ -206,6 +206,18 @@ CASES: tuple[Case, ...] = (
          "duct gap 1 mm = 2.9 DEM diameters (dem_diameter_scale 10)",
          Expect("warns", "jamming is expected"), ("levels.smoke.dem_diameter_scale=10",),
          fast=True),
+    # --------------------------------------------- a solver that aborts, per engine
+    # a corrupt input written on purpose: the run must end "failed" with the solver's own
+    # message, never a traceback and never a record left "running"
+    Case("c_solver_abort", "continuum", "hall_in625",
+         "corrupt case: controlDict loads a user library that does not exist, so the "
+         "solver dies at start-up on the library's wall conditions",
+         Expect("stops", "FOAM FATAL IO ERROR"), knobs={f"{_CASE}.LIBRARY": '"libno_such_library.so"'},
+         fast=True),
+    Case("d_solver_abort", "dem", "conical_hopper",
+         "corrupt deck: one atom type declared for three materials",
+         Expect("stops", "per-atomtype property matrix"), knobs={"powderbench.dem.deck.N_TYPES": 1},
+         fast=True),
     # -------------------------------------------------------------------- analytic
     Case("a_orifice_at_kd", "analytic", "conical_hopper",
          "orifice diameter 4.5 mm = k d: Beverloo's free opening D - k d is zero",

@@ -36,7 +36,7 @@ class Observed:
     scene: str
     what: str
     expected: str
-    observed: str                 # refused | completes | stops | out of bounds | crashed | interrupted | not applicable
+    observed: str                 # refused | completes | stops | out of bounds | crashed | interrupted | left running | not applicable
     met: bool
     why: str                      # why the expectation is (not) met
     message: str = ""
@@ -204,6 +204,8 @@ def _from_records(base: dict, records: list[RunRecord], alpha_max: float) -> Obs
     warnings = sorted({w for r in records for w in r.warnings})
     if any(s == "interrupted" for s in statuses):
         observed = "interrupted"
+    elif any(s == "running" for s in statuses):
+        observed = "left running"    # a record that ended without saying how: never "stops"
     elif any(s != "complete" for s in statuses):
         observed = "stops"
     elif not ok:
