@@ -30,6 +30,8 @@ import hashlib
 import json
 from dataclasses import asdict, dataclass, field
 
+from .reach import Reach
+
 OUTCOMES = ("completes", "warns", "refused", "stops", "rests", "not applicable")
 
 #: Inconel 625 in the scenes: rho_s = 8501.2 kg/m3 against air at 1.2 kg/m3
@@ -72,6 +74,8 @@ class Case:
     options: dict = field(default_factory=dict)   # the engine's run options (Engine.run)
     fast: bool = False
     level: str = "smoke"
+    #: the stressed quantity and the value the run must reach (stress/reach.py)
+    reaches: Reach | None = None
     #: a measured miss of the model, with where it is explained: reported as a known miss
     #: and not failing `make stress`; if the case starts to meet its expectation that is
     #: reported too (the note is then out of date), as a failure
@@ -107,7 +111,8 @@ CASES: tuple[Case, ...] = (
     # ------------------------------------------------------------------- continuum
     Case("c_alpha_at_max", "continuum", "hall_in625",
          "initial solids fraction at the packing limit alphaMax = 0.62",
-         Expect("completes"), ("fill.solids_fraction=0.62",), fast=True),
+         Expect("completes"), ("fill.solids_fraction=0.62",), fast=True,
+         reaches=Reach("alpha_max", 0.6199)),
     Case("c_alpha_below_max", "continuum", "hall_in625",
          "initial solids fraction alphaMax - 1e-3 = 0.619",
          Expect("completes"), ("fill.solids_fraction=0.619",)),
@@ -138,7 +143,10 @@ CASES: tuple[Case, ...] = (
           "fill.mass_kg=5e-4"),),
     Case("c_courant_4x", "continuum", "hall_in625",
          "maxCo 1.2, 4 x the scenes' 0.3", Expect("completes"),
-         knobs={f"{_CASE}.MAX_COURANT": 1.2}),
+         knobs={f"{_CASE}.MAX_COURANT": 1.2},
+         reaches=Reach("courant_max", 0.9, "the 2e-4 s maxDeltaT cap binds first"),
+         known="the maxDeltaT cap is a literal of continuum/case.py (CaseSpec.max_delta_t_s), "
+               "which no knob reaches: lifting it is a change of the hashed continuum code"),
     Case("c_precession_20deg", "continuum", "wavy_duct",
          "gravity precessing on a 20 degree cone", Expect("completes"),
          ("operations.manipulation.precession_half_angle_deg=20",)),

@@ -54,6 +54,8 @@ class Observed:
     code_hash: str = ""
     run_dirs: list[str] = field(default_factory=list)
     bed_speed_m_s: float | None = None   # "rests" cases: the settled bed's largest speed
+    reached: float | None = None         # the stressed quantity as reached (stress/reach.py)
+    reach_text: str = ""
     known: str = ""                      # the case's known miss (matrix.Case.known)
 
     @property
@@ -190,6 +192,12 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
         obs.bed_speed_m_s = _bed_speed(directory, records, alpha_floor)
     obs.met, obs.why = matches(case.expect, obs.observed, obs.message, obs.warnings,
                                obs.bed_speed_m_s)
+    if case.reaches is not None and obs.observed == "completes":
+        from . import reach
+        obs.reached = reach.reached(case.reaches, _case_dirs(directory, records), records)
+        ok, obs.reach_text = reach.verdict(case.reaches, obs.reached)
+        if not ok:
+            obs.met, obs.why = False, obs.reach_text
     obs.known = case.known
     _mark(directory, case)
     obs.write(directory)
@@ -224,13 +232,17 @@ def _from_records(base: dict, records: list[RunRecord], alpha_max: float) -> Obs
                               if r.extra.get("run_dir")])
 
 
+def _case_dirs(directory: Path, records: list[RunRecord]) -> list[Path]:
+    """The continuum case folders of a case's runs, under the case's results root."""
+    return [directory / r.scene / r.engine / r.level / (r.variant or "") / "case" for r in records
+            if (directory / r.scene / r.engine / r.level / (r.variant or "") / "case").is_dir()]
+
+
 def _bed_speed(directory: Path, records: list[RunRecord], alpha_floor: float) -> float | None:
     """The largest settled-bed speed over the case's continuum runs (their case/ folders,
     under the case's results root)."""
     from .rest import bed_speed_m_s
-    speeds = [bed_speed_m_s(directory / r.scene / r.engine / r.level / (r.variant or "") / "case",
-                            alpha_floor)
-              for r in records if r.engine == "continuum"]
+    speeds = [bed_speed_m_s(case, alpha_floor) for case in _case_dirs(directory, records)]
     speeds = [v for v in speeds if v is not None]
     return max(speeds) if speeds else None
 

@@ -16,7 +16,7 @@ from ..reporting import markdown_table
 from .runner import STRESS_ROOT, Observed
 
 COLUMNS = ["case", "engine", "scene", "what", "expected", "observed", "met",
-           "time step reached", "worst bound", "message"]
+           "stressed quantity", "time step reached", "worst bound", "message"]
 MESSAGE_CHARS = 220
 
 
@@ -47,6 +47,7 @@ def _met(o: Observed) -> str:
 def frame(observations: list[Observed], limit: int | None = None) -> pd.DataFrame:
     rows = [{"case": o.case, "engine": o.engine, "scene": o.scene, "what": o.what,
              "expected": o.expected, "observed": o.observed, "met": _met(o),
+             "stressed quantity": o.reach_text or "-",
              "time step reached": _reached(o), "worst bound": o.worst_bound or "-",
              "message": _one_line(_message(o), limit) or "-"} for o in observations]
     return pd.DataFrame(rows, columns=COLUMNS)

@@ -157,3 +157,26 @@ def test_the_known_note_is_not_part_of_a_case_hash():
     from dataclasses import replace
     assert replace(case, known="other words").hash() == case.hash()
     assert replace(case, overrides=case.overrides[:-1]).hash() != case.hash()
+
+
+# ------------------------------------------------------------ the stressed quantity
+def test_the_stressed_quantity_is_read_from_the_solver_log_and_judged(tmp_path):
+    from powderbench.stress import reach
+    case = tmp_path / "case"
+    case.mkdir()
+    (case / "log.twoPhaseEulerFoam").write_text(
+        "Courant Number mean: 0.01 max: 0.12\nTime = 1e-4\nCourant Number mean: 0.02 max: 0.31\n")
+    want = reach.Reach("courant_max", 0.9, "the maxDeltaT cap binds first")
+    value = reach.reached(want, [case], [])
+    assert value == 0.31
+    ok, text = reach.verdict(want, value)
+    assert not ok and text == ("did not reach courant_max 0.9 (reached 0.31): the maxDeltaT "
+                               "cap binds first")
+    assert reach.verdict(reach.Reach("courant_max", 0.3), value)[0]
+    assert not reach.verdict(want, math.nan)[0]          # nothing logged is not reached
+
+
+def test_cases_that_name_an_extreme_state_the_value_to_reach():
+    named = {c.id: c.reaches for c in matrix.CASES if c.reaches is not None}
+    assert named["c_courant_4x"].quantity == "courant_max"
+    assert named["c_alpha_at_max"].at_least > 0.619

@@ -1,0 +1,56 @@
+"""The stressed quantity a case names, as the run reached it: a case that does not reach
+the extreme it names fails, saying what bound first.
+
+- courant_max: the largest "Courant Number ... max" the continuum solver logged;
+- alpha_max:   the largest solids fraction the continuum run recorded (its fieldMinMax).
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..runs.record import RunRecord
+
+_COURANT = re.compile(r"^Courant Number mean: \S+ max: (\S+)", re.M)
+
+
+@dataclass(frozen=True)
+class Reach:
+    quantity: str          # "courant_max" or "alpha_max"
+    at_least: float        # the value the case must reach
+    bound_first: str = ""  # what stops it otherwise, for the message
+
+    def text(self) -> str:
+        return f"{self.quantity} >= {self.at_least:g}"
+
+
+def courant_max(case_dirs: list[Path], records: list[RunRecord]) -> float:
+    found = []
+    for d in case_dirs:
+        log = d / "log.twoPhaseEulerFoam"
+        if log.exists():
+            found += [float(x) for x in _COURANT.findall(log.read_text(errors="replace"))]
+    return max(found) if found else math.nan
+
+
+def alpha_max(case_dirs: list[Path], records: list[RunRecord]) -> float:
+    found = [(r.extra.get("bounds") or {}).get("alpha_max") for r in records]
+    found = [x for x in found if x is not None]
+    return max(found) if found else math.nan
+
+
+READERS = {"courant_max": courant_max, "alpha_max": alpha_max}
+
+
+def reached(reach: Reach, case_dirs: list[Path], records: list[RunRecord]) -> float:
+    return READERS[reach.quantity](case_dirs, records)
+
+
+def verdict(reach: Reach, value: float) -> tuple[bool, str]:
+    if math.isfinite(value) and value >= reach.at_least:
+        return True, f"reached {reach.quantity} = {value:.4g} (>= {reach.at_least:g})"
+    why = f": {reach.bound_first}" if reach.bound_first else ""
+    return False, (f"did not reach {reach.quantity} {reach.at_least:g} (reached "
+                   f"{value:.4g}){why}")
