@@ -193,7 +193,8 @@ CASES: tuple[Case, ...] = (
     # ------------------------------------------------------------------------ DEM
     Case("d_dt_at_limit", "dem", "conical_hopper",
          "time step at the stated limit, 0.3 Rayleigh times (allowed: at most 0.3)",
-         Expect("completes"), options={"time_step_fraction": 0.3}, fast=True),
+         Expect("completes"), options={"time_step_fraction": 0.3}, fast=True,
+         reaches=Reach("dt_rayleigh", 0.2999)),
     Case("d_dt_above_limit", "dem", "conical_hopper",
          "time step 0.31 Rayleigh times, above the stated 0.3",
          Expect("refused", "of the Rayleigh time"), options={"time_step_fraction": 0.31},

@@ -2,7 +2,9 @@
 the extreme it names fails, saying what bound first.
 
 - courant_max: the largest "Courant Number ... max" the continuum solver logged;
-- alpha_max:   the largest solids fraction the continuum run recorded (its fieldMinMax).
+- alpha_max:   the largest solids fraction the continuum run recorded (its fieldMinMax);
+- dt_rayleigh: the DEM's time step as a fraction of the Rayleigh time, as LIGGGHTS itself
+               reported it for the fill (the smallest over the case's runs).
 """
 from __future__ import annotations
 
@@ -41,7 +43,13 @@ def alpha_max(case_dirs: list[Path], records: list[RunRecord]) -> float:
     return max(found) if found else math.nan
 
 
-READERS = {"courant_max": courant_max, "alpha_max": alpha_max}
+def dt_rayleigh(case_dirs: list[Path], records: list[RunRecord]) -> float:
+    found = [(r.extra.get("fill") or {}).get("liggghts_rayleigh_fraction") for r in records]
+    found = [x for x in found if x is not None]
+    return min(found) if found else math.nan
+
+
+READERS = {"courant_max": courant_max, "alpha_max": alpha_max, "dt_rayleigh": dt_rayleigh}
 
 
 def reached(reach: Reach, case_dirs: list[Path], records: list[RunRecord]) -> float:
