@@ -291,11 +291,12 @@ def runs_below(results_root: Path, scenes: list[str] | None = None,
                level: str | None = None) -> list[Path]:
     """Run folders (with run.json) of results/<scene>/<engine>/<level>[/<variant>]/, the
     stability matrix's results/stress/ left out (its variants are not benchmarks)."""
+    from ..engines import NAMES as engines   # the registry: every engine's runs, the analytic's too
     out = []
     for path in sorted(results_root.glob("*/*/*/run.json")) + \
             sorted(results_root.glob("*/*/*/*/run.json")):
         parts = path.relative_to(results_root).parts
-        if parts[0] == "stress" or parts[1] not in provenance.ENGINE_PACKAGES:
+        if parts[0] == "stress" or parts[1] not in engines:
             continue
         if (scenes and parts[0] not in scenes) or (level and parts[2] != level):
             continue

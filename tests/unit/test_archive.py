@@ -332,3 +332,11 @@ def test_report_keeps_study_runs_out_of_the_scene_table(tmp_path):
     assert "orifice_radius_m_0.009" not in summary and "orifice_radius_m_0.009" in others
     assert "1 other run at this level" in md
     assert f"**{SCENE} continuum: missing**" in summary
+
+
+def test_every_registered_engine_can_be_archived(tmp_path):
+    results = tmp_path / "results"
+    for engine in engines.NAMES:
+        _put(results, _stamped(engine=engine, code_hash=archive.current_code_hash(engine)))
+    found = {p.relative_to(results).parts[1] for p in archive.runs_below(results)}
+    assert found == set(engines.NAMES)
