@@ -123,7 +123,13 @@ CASES: tuple[Case, ...] = (
          "floor vibrated at 10 kHz, 1 um (Gamma = 400), both representations, 20 periods",
          Expect("completes"),
          ("operations.vibration.0.frequency_Hz=10000", "operations.vibration.0.amplitude_m=1e-6",
-          "levels.smoke.simulated_time_s=0.002")),
+          "levels.smoke.simulated_time_s=0.002"),
+         reaches=Reach("steps_per_period", 40.0, "adjustableRunTime stretches steps to land on "
+                       "the 16 outputs per period (2.5 capped steps apart): 2.08 and 3.125 us "
+                       "instead of 2.5 us"),
+         known="the case writer caps the step at 1/(40 f) but writes 16 outputs per period, so "
+               "OpenFOAM's write-time adjustment takes 39 steps a period, not 40; the fix, a cap "
+               "that divides the output interval, is a change of the hashed continuum code"),
     Case("c_vib_zero_amplitude", "continuum", "vibrated_bed",
          "vibration at 25 Hz with zero amplitude",
          Expect("refused", "needs an amplitude"), ("operations.vibration.0.amplitude_m=0",),
@@ -207,7 +213,7 @@ CASES: tuple[Case, ...] = (
          "10 kHz, 1 um: the period is 7 time steps of 0.2 T_R, under 20",
          Expect("warns", "under 20: the time step is refined"),
          ("operations.vibration.0.frequency_Hz=10000", "operations.vibration.0.amplitude_m=1e-6",
-          "levels.smoke.simulated_time_s=0.005")),
+          "levels.smoke.simulated_time_s=0.005"), reaches=Reach("steps_per_period", 20.0)),
     Case("d_zero_gravity", "dem", "conical_hopper", "zero gravity",
          Expect("refused", "zero gravity"), ("operations.gravity_m_s2=[0.0, 0.0, 0.0]",),
          fast=True),

@@ -163,6 +163,7 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
     wall0, cpu0 = time.monotonic(), children_cpu_s()
     records: list[RunRecord] = []
     alpha_max = alpha_floor = math.nan
+    scene = None
     engine = engines.get(case.engine)
     refused = engine.RefusedScene
     try:
@@ -194,7 +195,7 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
                                obs.bed_speed_m_s)
     if case.reaches is not None and obs.observed == "completes":
         from . import reach
-        obs.reached = reach.reached(case.reaches, _case_dirs(directory, records), records)
+        obs.reached = reach.reached(case.reaches, _case_dirs(directory, records), records, scene)
         ok, obs.reach_text = reach.verdict(case.reaches, obs.reached)
         if not ok:
             obs.met, obs.why = False, obs.reach_text

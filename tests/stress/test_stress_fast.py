@@ -167,7 +167,7 @@ def test_the_stressed_quantity_is_read_from_the_solver_log_and_judged(tmp_path):
     (case / "log.twoPhaseEulerFoam").write_text(
         "Courant Number mean: 0.01 max: 0.12\nTime = 1e-4\nCourant Number mean: 0.02 max: 0.31\n")
     want = reach.Reach("courant_max", 0.9, "the maxDeltaT cap binds first")
-    value = reach.reached(want, [case], [])
+    value = reach.reached(want, [case], [], None)
     assert value == 0.31
     ok, text = reach.verdict(want, value)
     assert not ok and text == ("did not reach courant_max 0.9 (reached 0.31): the maxDeltaT "
