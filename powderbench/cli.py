@@ -280,8 +280,8 @@ def cmd_stress(args: argparse.Namespace) -> int:
     frame = table.write(table.collect())
     shown = frame[frame["case"].isin([c.id for c in cases])]
     with __import__("pandas").option_context("display.max_colwidth", 60, "display.width", 200):
-        print(shown[["case", "engine", "expected", "observed", "met", "time step reached",
-                     "message"]].to_string(index=False))
+        print(shown[["case", "engine", "expected", "observed", "met", "stressed quantity",
+                     "time step reached", "message"]].to_string(index=False))
     missed = [o.case for o in observed if not o.passes]
     known = [o.case for o in observed if o.verdict == "known miss"]
     print(f"\n{len(observed) - len(missed) - len(known)} of {len(observed)} cases meet their "

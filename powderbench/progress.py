@@ -32,7 +32,7 @@ class Tally:
         if self.seconds and (left or self.running):
             mean = sum(self.seconds) / len(self.seconds)
             # the running ones are taken as half-way through, on average
-            eta = (left + 0.5 * self.running) * mean / self.workers
+            eta = (left + 0.5 * self.running) * mean / max(1, min(self.workers, left + self.running))
             text += f"; about {_clock(eta)} left (mean {_clock(mean)} a run, {self.workers} at a time)"
         return text + f"; {_clock(time.monotonic() - self._t0)} so far"
 

@@ -1,9 +1,12 @@
 """The continuum engine as every command sees it (powderbench.engines.Engine): how a scene
-is run through runner.py and how its run.json reads. It makes no result, so the engine
-code hash leaves it out (runs/provenance.py NOT_RESULT_CODE)."""
+is run through runner.py and how its run.json reads, and the failed record of a solver
+that died before its first output. It makes no result (a failed record is never reused),
+so the engine code hash leaves it out (runs/provenance.py NOT_RESULT_CODE); the stability
+matrix's own hash covers it."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 from .. import engines
 from ..engines import Engine, model_tolerances, number as _number
@@ -34,12 +37,17 @@ class ContinuumEngine(Engine):
         except (self.RefusedScene, KeyboardInterrupt):
             raise
         except Exception as err:    # noqa: BLE001 - the runner's own code failed after the solver
-            return self._recorded_failure(scene, level, variant, err)
+            failed = self._recorded_failure(scene, level, variant, err)
+            if not failed:
+                raise          # not a dead solver: a fault of the code, with its traceback
+            return failed
 
     def _recorded_failure(self, scene, level, variant, err) -> list[RunRecord]:
         """A solver that dies before its first output leaves the runner's readers nothing
-        to read: every variant it left "running" is recorded failed, with the solver's own
-        last lines, so that no record stays "running" and no traceback reaches the user."""
+        to read: the variant it left "running" is recorded failed, with the solver's own
+        last lines, so that no record stays "running" and no traceback reaches the user.
+        Only the records converted here are returned (none: the error was not this)."""
+        import traceback
         out = []
         for name in self.variants(scene):
             name = "_".join(filter(None, (variant, name))) or None
@@ -48,13 +56,18 @@ class ContinuumEngine(Engine):
                 record = RunRecord.read(folder)
             except (OSError, ValueError, TypeError):
                 continue
-            if record.status == "running":
-                log = folder / "case" / "log.twoPhaseEulerFoam"
-                text = log.read_text(errors="replace") if log.exists() else ""
-                record.status = "failed"
-                record.message = (f"{fatal_message(text) if text else 'the solver wrote no log'}"
-                                  f"\n(then reading its outputs failed: {type(err).__name__}: {err})")
-                record.write(folder)
+            if record.status != "running":
+                continue
+            log = folder / "case" / "log.twoPhaseEulerFoam"
+            text = log.read_text(errors="replace") if log.exists() else ""
+            if not text:
+                continue      # the solver never started: not a dead solver
+            record.status = "failed"
+            where = traceback.extract_tb(err.__traceback__)[-1]
+            record.message = (f"{fatal_message(text)}\n(then reading its outputs failed: "
+                              f"{type(err).__name__}: {err}, at {Path(where.filename).name}:"
+                              f"{where.lineno})")
+            record.write(folder)
             out.append(record)
         return out
 

@@ -60,8 +60,8 @@ def steps_per_period(case_dirs: list[Path], records: list[RunRecord], scene=None
     for d in case_dirs if frequency else []:
         log = d / "log.twoPhaseEulerFoam"
         times = [float(t) for t in _TIME.findall(log.read_text(errors="replace"))] if log.exists() else []
-        if times and times[-1] > 0:
-            found.append(len(times) / (times[-1] * frequency))   # the solver's own steps
+        if times and times[-1] > 0:   # a resumed run logs its recomputed steps again
+            found.append(len(set(times)) / (max(times) * frequency))
     return min(found) if found else math.nan
 
 

@@ -137,8 +137,11 @@ def _code_hash(engine: str) -> str:
     import hashlib
     h = hashlib.sha256(engines.code_hash(engine).encode())
     here = Path(__file__).resolve().parent
-    for path in sorted(here.glob("*.py")) + [here.parent / "scenes" / "overrides.py"]:
-        h.update(path.read_bytes())
+    # the engine's description judges bounds and records solver deaths: part of the case
+    described = [here.parent / "engines.py", here.parent / engine / "engine.py"]
+    for path in sorted(here.glob("*.py")) + [here.parent / "scenes" / "overrides.py"] + described:
+        if path.exists():
+            h.update(path.read_bytes())
     return h.hexdigest()[:16]
 
 
@@ -153,7 +156,8 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
             old = Observed.read(directory)
             # refusals and crashes cost nothing to repeat: only runs are reused
             if old.case_hash == case.hash() and old.code_hash == code and \
-                    old.observed not in ("interrupted", "refused", "crashed", engines.NOT_APPLICABLE):
+                    old.observed not in ("interrupted", "refused", "crashed", "left running",
+                                         engines.NOT_APPLICABLE):
                 old.what, old.known = case.what, case.known
                 return old
         except (ValueError, TypeError):

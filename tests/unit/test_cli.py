@@ -31,8 +31,9 @@ def test_an_invalid_scene_goes_to_stderr(capsys, tmp_path):
 
 
 def test_scene_schema_describes_every_shipped_scene(tmp_path):
-    """The JSON schema `scene-schema` writes accepts the shipped scenes and names a field's
-    bounds and unit (jsonschema is not a dependency: the check reads the schema itself)."""
+    """The JSON schema `scene-schema` writes covers the shipped scenes' keys (the top level
+    and the powder, fill and operations tables: required ones present, none unknown) and
+    states a field's bounds (jsonschema is not a dependency: the check reads the schema)."""
     import json
     import tomllib
 
@@ -42,9 +43,14 @@ def test_scene_schema_describes_every_shipped_scene(tmp_path):
     schema = json.loads(out.read_text())
     assert set(schema["required"]) <= {"name", "description", "source", "geometry", "powder",
                                        "fill", "operations", "levels", "measure", "gas", "walls"}
+    defs = schema["$defs"]
     for path in shipped_scenes():
         data = tomllib.loads(path.read_text())
         assert set(schema["required"]) <= set(data), path.name
         assert set(data) <= set(schema["properties"]), path.name
+        for table, model in (("powder", "Powder"), ("fill", "Fill"), ("operations", "Operations")):
+            fields = defs[model]["properties"]
+            assert set(defs[model].get("required", [])) <= set(data[table]), (path.name, table)
+            assert set(data[table]) <= set(fields), (path.name, table)
     powder = schema["$defs"]["Powder"]["properties"]["restitution"]
     assert powder.get("exclusiveMinimum") == 0 and powder.get("maximum") == 1
