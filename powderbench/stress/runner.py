@@ -137,8 +137,11 @@ def _code_hash(engine: str) -> str:
     import hashlib
     h = hashlib.sha256(engines.code_hash(engine).encode())
     here = Path(__file__).resolve().parent
-    for path in sorted(here.glob("*.py")) + [here.parent / "scenes" / "overrides.py"]:
-        h.update(path.read_bytes())
+    # the engine's description judges bounds and records solver deaths: part of the case
+    described = [here.parent / "engines.py", here.parent / engine / "engine.py"]
+    for path in sorted(here.glob("*.py")) + [here.parent / "scenes" / "overrides.py"] + described:
+        if path.exists():
+            h.update(path.read_bytes())
     return h.hexdigest()[:16]
 
 
@@ -153,7 +156,8 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
             old = Observed.read(directory)
             # refusals and crashes cost nothing to repeat: only runs are reused
             if old.case_hash == case.hash() and old.code_hash == code and \
-                    old.observed not in ("interrupted", "refused", "crashed", engines.NOT_APPLICABLE):
+                    old.observed not in ("interrupted", "refused", "crashed", "left running",
+                                         engines.NOT_APPLICABLE):
                 old.what, old.known = case.what, case.known
                 return old
         except (ValueError, TypeError):
@@ -163,6 +167,7 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
     wall0, cpu0 = time.monotonic(), children_cpu_s()
     records: list[RunRecord] = []
     alpha_max = alpha_floor = math.nan
+    scene = None
     engine = engines.get(case.engine)
     refused = engine.RefusedScene
     try:
@@ -194,7 +199,7 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
                                obs.bed_speed_m_s)
     if case.reaches is not None and obs.observed == "completes":
         from . import reach
-        obs.reached = reach.reached(case.reaches, _case_dirs(directory, records), records)
+        obs.reached = reach.reached(case.reaches, _case_dirs(directory, records), records, scene)
         ok, obs.reach_text = reach.verdict(case.reaches, obs.reached)
         if not ok:
             obs.met, obs.why = False, obs.reach_text
