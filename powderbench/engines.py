@@ -11,10 +11,13 @@ from __future__ import annotations
 
 import importlib
 import math
+from typing import TYPE_CHECKING
 
-from .runs.record import RunRecord
 from .scenes import Scene, select_models
 from .scenes.selection import Choice
+
+if TYPE_CHECKING:      # the registry stays light: every CLI call loads it
+    from .runs.record import RunRecord
 
 #: name -> the module that holds ENGINE; "model" engines first, in the order tables use
 ENGINES = {"continuum": "powderbench.continuum.engine",

@@ -12,17 +12,16 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import asdict
-
-import numpy as np
-import pandas as pd
+from typing import TYPE_CHECKING
 
 from ..engines import REFERENCE, Engine, NotApplicable
-from ..runs import provenance
-from ..runs.record import RunRecord, run_dir, write_timeseries
 from ..scenes import Scene, scene_hash
 from ..scenes.overrides import apply_overrides
 from ..scenes.selection import Choice
 from . import beverloo
+
+if TYPE_CHECKING:      # numpy, pandas and the records load when a run needs them
+    from ..runs.record import RunRecord
 
 NAME = "analytic"
 RATE_POINTS = 201
@@ -65,6 +64,7 @@ class AnalyticEngine(Engine):
         return [name for name, _ in _variants(scene)]
 
     def code_hash(self) -> str:
+        from ..runs import provenance
         return provenance.engine_code_hash(NAME)
 
     def run(self, scene, level, np_ranks=1, *, force=False, variant=None, options=None):
@@ -97,6 +97,11 @@ def _variants(scene: Scene) -> list[tuple[str, Scene]]:
 
 
 def _run_one(scene: Scene, scene_name: str, level: str, variant: str | None) -> RunRecord:
+    import numpy as np
+    import pandas as pd
+
+    from ..runs import provenance
+    from ..runs.record import RunRecord, run_dir, write_timeseries
     t0, cpu0 = time.monotonic(), time.process_time()
     out = run_dir(scene_name, NAME, level, variant)
     record = RunRecord(scene=scene_name, scene_hash=scene_hash(scene), engine=NAME,

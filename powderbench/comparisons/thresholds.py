@@ -136,7 +136,6 @@ def cpu_model() -> str:
 
 def baseline(root: Path = RESULTS, scenes: list[str] | None = None) -> tuple[list[Threshold], list[str]]:
     """Thresholds from the smoke results under root; and the runs that could not be used."""
-    st = collect.stamp(LEVEL)
     out, skipped = [], []
     for (scene, engine, variant), row in sorted(_rows(root, scenes).items()):
         where = f"{scene}/{engine}/{LEVEL}" + (f"/{variant}" if variant else "")
@@ -148,9 +147,9 @@ def baseline(root: Path = RESULTS, scenes: list[str] | None = None) -> tuple[lis
             continue
         # the checkout's own path is machine-specific: sources name paths inside the repo
         version = str(row.get("engine_version", "")).replace(f"{REPO}/", "")
+        # when and where the file was rebaselined is stated once, in its header (dump)
         source = (f"results/{where}/run.json, {version}, code {row.get('code_hash', '')}, "
-                  f"{row.get('mpi_ranks', 1)} rank(s), run {row.get('written', '')}; rebaselined at commit "
-                  f"{st.commit} on {st.date}, {cpu_model()}")
+                  f"{row.get('mpi_ranks', 1)} rank(s), run {row.get('written', '')}")
         out += thresholds_from(row, source)
     return out, skipped
 
@@ -185,9 +184,11 @@ def _toml_value(v) -> str:
 
 
 def dump(thresholds: list[Threshold], path: Path = THRESHOLDS) -> None:
+    st = collect.stamp(LEVEL)
     head = [f"# Regression thresholds at the {LEVEL} level: written by `make rebaseline`",
             "# (powderbench/comparisons/thresholds.py), checked by `make test`",
             "# (tests/compare/test_thresholds.py). Edit by rebaselining, not by hand.",
+            f"# Rebaselined at commit {st.commit} on {st.date}, {cpu_model()}.",
             "# band: |value - expected| <= max(rel_tol |expected|, abs_tol); max: value <= expected.",
             "# Why these metrics and tolerances: see the docstring of thresholds.py.", ""]
     body = []

@@ -8,19 +8,24 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from typing import TYPE_CHECKING
+
 from .. import engines
 from ..engines import Engine, model_tolerances, number as _number
-from ..runs.record import RunRecord, run_dir
 from ..scenes import Scene
-from . import runner
-from .foam import fatal_message
+
+if TYPE_CHECKING:      # the runner and the records load when a run needs them
+    from ..runs.record import RunRecord
 
 
 class ContinuumEngine(Engine):
     name = label = "continuum"
     size_unit, throughput_unit = "cells", "cell-steps/CPU s"
     color, marker = "#1f77b4", "o"
-    RefusedScene = runner.RefusedScene
+    @property
+    def RefusedScene(self):
+        from .runner import RefusedScene
+        return RefusedScene
     # 3% flow, 2% bed: the same binary and inputs give the same numbers; the bands absorb a
     # different CPU or libm, which granular flow amplifies. Steps: adaptive Courant step.
     tolerances = model_tolerances(flow=0.03, bed=0.02, steps=0.05, simulated=1e-4)
@@ -29,6 +34,7 @@ class ContinuumEngine(Engine):
         return 1e-5 if metric == "drained_fraction" else 0.0
 
     def run(self, scene, level, np_ranks=1, *, force=False, variant=None, options=None):
+        from . import runner
         if options:
             raise self.RefusedScene(f"options {', '.join(sorted(options))}: the continuum "
                                     "engine takes none (set the scene's fields with --set)")
@@ -48,6 +54,9 @@ class ContinuumEngine(Engine):
         last lines, so that no record stays "running" and no traceback reaches the user.
         Only the records converted here are returned (none: the error was not this)."""
         import traceback
+
+        from ..runs.record import RunRecord, run_dir
+        from .foam import fatal_message
         out = []
         for name in self.variants(scene):
             name = "_".join(filter(None, (variant, name))) or None
@@ -72,9 +81,11 @@ class ContinuumEngine(Engine):
         return out
 
     def variants(self, scene: Scene) -> list[str]:
+        from . import runner
         return [v.name or "" for v in runner.variants(scene)]
 
     def code_hash(self) -> str:
+        from . import runner
         return runner.code_hash()
 
     def bounds(self, record: RunRecord, alpha_max: float) -> tuple[bool, str]:

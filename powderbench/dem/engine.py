@@ -6,11 +6,14 @@ from __future__ import annotations
 
 import math
 
+from typing import TYPE_CHECKING
+
 from ..engines import Engine, model_tolerances, number
-from ..runs.record import RunRecord
 from ..scenes import Scene
-from . import runner
 from .physics import DemOptions
+
+if TYPE_CHECKING:      # the runner and the records load when a run needs them
+    from ..runs.record import RunRecord
 
 
 class DemEngine(Engine):
@@ -18,7 +21,10 @@ class DemEngine(Engine):
     size_unit, throughput_unit = "particles", "particle-steps/CPU s"
     color, marker = "#d62728", "s"
     options = {"dt_fraction": "time step as a fraction of the Rayleigh time (default 0.2)"}
-    RefusedScene = runner.RefusedScene
+    @property
+    def RefusedScene(self):
+        from .runner import RefusedScene
+        return RefusedScene
     # 5% flow, 3% bed: collisions amplify rounding faster than the continuum; steps: a
     # fixed step, the fill's length varies
     tolerances = model_tolerances(flow=0.05, bed=0.03, steps=0.02, simulated=1e-3)
@@ -39,13 +45,16 @@ class DemEngine(Engine):
             raise self.RefusedScene(f"options {', '.join(unknown)}: the DEM engine takes "
                                     f"{', '.join(sorted(fields))}")
         dem_options = DemOptions(**opts)
+        from . import runner
         return runner.run_scene(scene, level, np_ranks, force=force, variant=variant,
                                 options=dem_options)
 
     def variants(self, scene: Scene) -> list[str]:
+        from . import runner
         return [name or "" for name, _ in runner.variants(scene)]
 
     def code_hash(self) -> str:
+        from . import runner
         return runner.code_hash()
 
     @staticmethod

@@ -239,8 +239,8 @@ def _from_records(base: dict, records: list[RunRecord], alpha_max: float) -> Obs
 
 def _case_dirs(directory: Path, records: list[RunRecord]) -> list[Path]:
     """The continuum case folders of a case's runs, under the case's results root."""
-    return [directory / r.scene / r.engine / r.level / (r.variant or "") / "case" for r in records
-            if (directory / r.scene / r.engine / r.level / (r.variant or "") / "case").is_dir()]
+    cases = [directory / r.scene / r.engine / r.level / (r.variant or "") / "case" for r in records]
+    return [c for c in cases if c.is_dir()]
 
 
 def _bed_speed(directory: Path, records: list[RunRecord], alpha_floor: float) -> float | None:
