@@ -20,7 +20,7 @@ import pandas as pd
 from .. import engines
 from ..analytic import beverloo
 from ..engines import NAMES as ENGINES, variant_names
-from ..paths import REPO, RESULTS
+from ..paths import REPO, RESULTS, shown
 from ..runs import RunRecord, archive, provenance, read_timeseries
 from ..scenes import Scene, SceneError, load_scene, shipped_scenes
 from . import metrics, references
@@ -129,7 +129,7 @@ def find_runs(level: str, scenes: list[str] | None = None, root: Path = RESULTS,
                 if variant not in have:
                     here = base / variant if variant else base
                     found.append(Run(scene, engine, level, variant or None, here, status="missing",
-                                     message=f"no result in {_rel(here)}"))
+                                     message=f"no result in {shown(here)}"))
             out.extend(found)
     return out
 
@@ -157,13 +157,6 @@ def levels_present(root: Path = RESULTS) -> list[str]:
                  {p.parent.parent.name for p in base.glob("*/*/*/*/run.json")
                   if p.parent.parent.parent.name in ENGINES}
     return sorted(found, key=lambda x: (order.get(x, 9), x))
-
-
-def _rel(p: Path) -> str:
-    try:
-        return str(p.relative_to(REPO))
-    except ValueError:
-        return str(p)
 
 
 # -------------------------------------------------------------------------- metrics
@@ -221,7 +214,7 @@ def run_row(run: Run) -> dict:
         made_date = _dt.datetime.fromtimestamp(run.written, _dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     row = {"scene": run.scene, "engine": run.engine, "level": run.level,
            "variant": run.variant or "", "key": run.key, "status": run.status,
-           "message": run.message, "directory": _rel(run.directory),
+           "message": run.message, "directory": shown(run.directory),
            "source": run.origin if rec is not None else "", "run_date": made_date,
            "run_commit": made_commit}
     if scene is None:
