@@ -13,6 +13,8 @@ import importlib
 import math
 from typing import TYPE_CHECKING
 
+# ALPHA_SLACK is read from here by the engines so that a stress knob can set it for one case
+from .runs.limits import ALPHA_SLACK, MASS_BALANCE_LIMIT  # noqa: F401
 from .scenes import Scene, select_models
 from .scenes.selection import Choice
 
@@ -30,10 +32,6 @@ NAMES = tuple(ENGINES)
 MODEL, REFERENCE = "model", "reference"
 #: what a report says of a (scene, engine) that the engine has no valid model for
 NOT_APPLICABLE = "not applicable"
-#: largest |m_domain + m_out - m0| / m0 at the end of a run that counts as mass conserved
-MASS_BALANCE_LIMIT = 1e-3
-#: solids fraction a run may overshoot alpha_max by and stay within bounds
-ALPHA_SLACK = 0.01
 
 
 def number(x) -> float:

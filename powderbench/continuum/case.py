@@ -27,6 +27,14 @@ FRICTION_FR, FRICTION_ETA, FRICTION_P, ALPHA_DELTA_MIN = 0.05, 2, 5, 0.05
 MAX_NUT_M2_S = 0.1
 THETA_FLOOR_M2_S2 = 1e-8   # inflow value of Theta at open boundaries (kineticTheory bounds >= 0)
 MAX_COURANT = 0.3
+#: the step cap without vibration: the fluidisedBed tutorial's step, also the funnel's mean
+#: step (notes/openfoam.md)
+MAX_DELTA_T_S = 2e-4
+#: bed-profile samples per vibration cycle, and steps per sample under vibration: the
+#: cap is a whole fraction of the sample interval, so adjustableRunTime never stretches
+#: or splits steps to land on a sample (48 steps per cycle, >= the 40 the paper's runs had)
+SAMPLES_PER_CYCLE = 16
+STEPS_PER_SAMPLE = 3
 
 
 @dataclass
@@ -40,6 +48,7 @@ class CaseSpec:
     vibration_model: str | None = None     # "wall_heat_flux" or "sinusoidal_gravity"
     end_time_s: float = 0.0
     hopper_floor_m: float = 0.0           # the orifice plane: the fill rests above it
+    mpi_ranks: int = 1
     warnings: list[str] = field(default_factory=list)
 
     @property
@@ -56,17 +65,17 @@ class CaseSpec:
                 return v
         return None
 
+    def _frequencies_Hz(self) -> list[float]:
+        return [v.frequency_Hz for v in self.scene.operations.vibration if v.frequency_Hz > 0]
+
     def max_delta_t_s(self) -> float:
-        dt = 2e-4  # fluidisedBed tutorial's step, also the funnel's mean step (notes)
-        for v in self.scene.operations.vibration:
-            if v.frequency_Hz > 0:
-                dt = min(dt, 1.0 / (40.0 * v.frequency_Hz))  # >= 40 steps per cycle
-        return dt
+        return min([MAX_DELTA_T_S] + [1.0 / (SAMPLES_PER_CYCLE * STEPS_PER_SAMPLE * f)
+                                      for f in self._frequencies_Hz()])
 
     def sample_interval_s(self) -> float:
-        """Output interval of the bed profile: 16 samples per vibration cycle."""
-        freqs = [v.frequency_Hz for v in self.scene.operations.vibration if v.frequency_Hz > 0]
-        return min([1.0 / (16.0 * f) for f in freqs] + [self.end_time_s / 50.0])
+        """Output interval of the bed profile: SAMPLES_PER_CYCLE per vibration cycle."""
+        return min([1.0 / (SAMPLES_PER_CYCLE * f) for f in self._frequencies_Hz()]
+                   + [self.end_time_s / 50.0])
 
 
 def _tokens(value):
@@ -348,8 +357,7 @@ def write_system(case: Path, spec: CaseSpec) -> None:
         "maxDeltaT": spec.max_delta_t_s(), "functions": functions})
     _write(case / "system/fvSchemes", FV_SCHEMES)
     _write(case / "system/fvSolution", FV_SOLUTION)
-    _write(case / "system/decomposeParDict", {"numberOfSubdomains": 2, "method": "hierarchical",
-                                              "coeffs": {"n": [2, 1, 1], "order": "xyz"}})
+    _write(case / "system/decomposeParDict", decomposition(spec))
     big = 10.0
     actions = []
     if spec.hopper_floor_m > 0:
@@ -374,10 +382,26 @@ def write_fill(case: Path, spec: CaseSpec, fill_top_m: float, fill_bottom_m: flo
                                                   "volScalarFieldValue", "alpha.air", 1.0 - alpha]}]})
 
 
+def decomposition(spec: CaseSpec) -> dict:
+    """decomposeParDict for spec.mpi_ranks: hierarchical slabs across the mesh's longest
+    extent (Debian's scotch is a stub, notes/openfoam.md; the meshes are one cell deep in
+    z, so z is never cut)."""
+    mesh_dict = spec.mesh.block_mesh_dict() if hasattr(spec.mesh, "block_mesh_dict") \
+        else block_mesh_dict(spec.mesh)
+    xs = [v[0] for v in mesh_dict["vertices"]]
+    ys = [v[1] for v in mesh_dict["vertices"]]
+    n = max(1, spec.mpi_ranks)
+    along_x = max(xs) - min(xs) >= max(ys) - min(ys)
+    return {"numberOfSubdomains": n, "method": "hierarchical",
+            "coeffs": {"n": [n, 1, 1] if along_x else [1, n, 1], "order": "xyz"}}
+
+
 def write_case(case: Path, spec: CaseSpec) -> None:
     write_constant(case, spec)
     write_fields(case, spec)
     write_system(case, spec)
+    # ParaView's OpenFOAM reader opens a case through an empty <name>.foam file
+    (case / "case.foam").touch()
 
 
 # Schemes and solvers of the fluidisedBed tutorial, with upwind alpha start-up guarded by

@@ -7,13 +7,8 @@ a solver error, NaN or out-of-bounds field is recorded "failed" with the solver'
 """
 from __future__ import annotations
 
-import math
-import os
 import re
-import signal
 import shutil
-import subprocess
-import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +17,8 @@ import numpy as np
 from foamlib import FoamFieldFile
 
 from ..geometry import wavy_duct_heights_m
-from ..runs import archive, provenance
+from ..runs import archive, provenance, supervise
+from ..runs.limits import ALPHA_SLACK, MASS_BALANCE_LIMIT
 from ..runs.record import RunRecord, children_cpu_s, children_peak_memory_MiB, run_dir, write_timeseries
 from ..scenes import Scene, scene_hash, select_models
 from ..scenes.geometry import ConicalFunnel, SlotHopper, VibratedBox, WavyDuct
@@ -31,9 +27,6 @@ from .case import CaseSpec, _slices, write_case, write_fill
 from .foam import fatal_message, foam_command, run_utility, solver_version
 from .mesh import UnsupportedGeometry, mesh_plan
 
-ALPHA_BOUND_SLACK = 0.01          # issue 7: 0 <= alpha <= alphaMax + 0.01
-MASS_BALANCE_LIMIT = 1e-3         # issue 4
-WATCHDOG_S = 300.0                # no new time step for this long -> stopped, failed
 
 
 class RefusedScene(ValueError):
@@ -154,80 +147,55 @@ def plan_fill(case: Path, spec: CaseSpec) -> tuple[float, float, float]:
     return top, floor, m0
 
 
-class Progress:
-    """Simulated time, steps per second and ETA, on one refreshed line (or a line every
-    20 s when the output is not a terminal, e.g. in CI logs)."""
-
-    def __init__(self, label: str, end_time: float):
-        self.label, self.end, self.t0 = label, end_time, time.monotonic()
-        self.last_print = 0.0
-        self.tty = sys.stderr.isatty()
-
-    def update(self, t: float, steps: int, t_start: float) -> None:
-        now = time.monotonic()
-        if not self.tty and now - self.last_print < 20:
-            return
-        self.last_print = now
-        elapsed = now - self.t0
-        rate = (t - t_start) / elapsed if elapsed > 0 else 0.0
-        eta = (self.end - t) / rate if rate > 0 else math.inf
-        line = (f"{self.label}: t = {t:.5g} / {self.end:g} s, {steps} steps, "
-                f"{steps / elapsed if elapsed else 0:.1f} steps/s, ETA {eta:.0f} s")
-        print(("\r" + line) if self.tty else line, end="" if self.tty else "\n",
-              file=sys.stderr, flush=True)
-
-    def close(self) -> None:
-        if self.tty:
-            print(file=sys.stderr)
-
-
-def run_solver(case: Path, spec: CaseSpec, np_ranks: int, label: str) -> tuple[int, str, int]:
-    """Run twoPhaseEulerFoam with progress and the watchdog; (exit code, log, steps)."""
+def run_solver(case: Path, spec: CaseSpec, np_ranks: int, label: str) -> tuple[int, str, int, float]:
+    """Run twoPhaseEulerFoam with progress and the watchdog; (exit code, log, steps,
+    peak memory of the solver's processes in MiB)."""
     log_path = case / "log.twoPhaseEulerFoam"
     start_t = outputs.latest_time(case)
-    with open(log_path, "a") as log:
-        proc = subprocess.Popen(foam_command(["twoPhaseEulerFoam"], np_ranks), cwd=case,
-                                stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-    progress = Progress(label, spec.end_time_s)
-    steps, last_t, last_change = 0, start_t, time.monotonic()
-    offset = log_path.stat().st_size if log_path.exists() else 0
+    progress = supervise.Progress(f"continuum {label}")
+    seen = {"steps": 0, "t": start_t, "offset": log_path.stat().st_size if log_path.exists() else 0}
+    t0 = time.monotonic()
+
+    def tick() -> int:
+        # new "Time =" lines since the last tick: the step count is the watchdog's progress
+        with open(log_path, errors="replace") as f:
+            f.seek(seen["offset"])
+            chunk = f.read()
+            seen["offset"] = f.tell()
+        times = re.findall(r"^Time = (\S+)", chunk, flags=re.M)
+        if times:
+            seen["steps"] += len(times)
+            seen["t"] = float(times[-1])
+            elapsed = time.monotonic() - t0
+            progress.show(f"t = {seen['t']:.5g} / {spec.end_time_s:g} s, {seen['steps']} steps, "
+                          f"{seen['steps'] / elapsed if elapsed else 0:.1f} steps/s, ETA "
+                          + supervise.eta_text(seen["t"] - start_t, spec.end_time_s - start_t, elapsed))
+        return seen["steps"]
+
     try:
-        while proc.poll() is None:
-            time.sleep(1.0)
-            with open(log_path, errors="replace") as f:
-                f.seek(offset)
-                chunk = f.read()
-                offset = f.tell()
-            times = re.findall(r"^Time = (\S+)", chunk, flags=re.M)
-            if times:
-                steps += len(times)
-                last_t, last_change = float(times[-1]), time.monotonic()
-                progress.update(last_t, steps, start_t)
-            elif time.monotonic() - last_change > WATCHDOG_S:
-                _kill_group(proc)
-                progress.close()
-                return -9, log_path.read_text(errors="replace") + \
-                    f"\nwatchdog: no new time step for {WATCHDOG_S:.0f} s at t = {last_t} s", steps
-    except KeyboardInterrupt:
-        _kill_group(proc, signal.SIGTERM)
+        outcome = supervise.run(foam_command(["twoPhaseEulerFoam"], np_ranks), case, log_path,
+                                append=True, on_tick=tick, tick_s=1.0)
+    finally:
         progress.close()
-        raise
-    progress.close()
-    return proc.returncode, log_path.read_text(errors="replace"), steps
-
-
-def _kill_group(proc: subprocess.Popen, sig: int = signal.SIGKILL) -> None:
-    """Signal the solver's whole session (mpirun and its ranks, started with
-    start_new_session) and wait for it: killing mpirun alone can leave ranks running."""
-    try:
-        os.killpg(proc.pid, sig)
-    except ProcessLookupError:
-        pass
-    proc.wait()
+    log = log_path.read_text(errors="replace")
+    if outcome.stalled:
+        log += f"\nwatchdog: no new time step for {supervise.WATCHDOG_S:.0f} s at t = {seen['t']} s"
+    return outcome.returncode, log, seen["steps"], outcome.peak_memory_MiB
 
 
 def run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int = 1,
                 force: bool = False) -> RunRecord:
+    """One case, holding its run directory; a directory another process holds is refused."""
+    out = run_dir(scene.name, "continuum", level_name, variant.name)
+    try:
+        with supervise.run_lock(out), supervise.sigterm_interrupts():
+            return _run_variant(scene, level_name, variant, np_ranks, force)
+    except supervise.RunLocked as err:
+        raise RefusedScene(str(err)) from None
+
+
+def _run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int,
+                 force: bool) -> RunRecord:
     level = scene.levels[level_name]
     sel = select_models(variant.scene)
     out = run_dir(scene.name, "continuum", level_name, variant.name)
@@ -235,7 +203,7 @@ def run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int =
     spec = CaseSpec(name=variant.name or scene.name, scene=variant.scene, level=level,
                     selection=sel, mesh=mesh_plan(variant.scene, level),
                     vibration_model=variant.vibration_model, end_time_s=level.simulated_time_s,
-                    hopper_floor_m=fill_floor_m(variant.scene))
+                    hopper_floor_m=fill_floor_m(variant.scene), mpi_ranks=np_ranks)
     record = RunRecord(scene=scene.name, scene_hash=scene_hash(variant.scene), engine="continuum",
                        engine_version=solver_version(), level=level_name, code_hash=code_hash(),
                        variant=variant.name, cells=spec.mesh.cell_count(), mpi_ranks=np_ranks,
@@ -281,15 +249,32 @@ def run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int =
     record.write(out)
     label = f"{scene.name}/{level_name}" + (f"/{variant.name}" if variant.name else "")
     try:
-        rc, log, steps = run_solver(case, spec, np_ranks, label)
+        rc, log, steps, peak_MiB = run_solver(case, spec, np_ranks, label)
+        record.peak_memory_MiB = max(record.peak_memory_MiB, peak_MiB)
     except KeyboardInterrupt:
         _finish(record, out, case, spec, cpu0, wall0, status="interrupted",
                 message="interrupted by the user; the next run resumes from the latest written time")
         raise
     status = "complete" if rc == 0 else "failed"
+    if np_ranks > 1:
+        _reconstruct(case, record)
     _finish(record, out, case, spec, cpu0, wall0, status=status,
             message="" if rc == 0 else fatal_message(log), steps_this_run=steps)
     return record
+
+
+def _reconstruct(case: Path, record: RunRecord) -> None:
+    """Fields of a parallel run into the case's own time folders, so that ParaView and
+    the post-processing utilities open it as a serial case; the processor folders go
+    once that worked (an interrupted run keeps them: it resumes from them)."""
+    try:
+        run_utility(["reconstructPar"], case, "reconstructPar")
+    except RuntimeError as err:
+        record.warnings.append(f"reconstructPar failed, the fields stay in processor*/: {err}")
+        return
+    for proc_dir in case.glob("processor*"):
+        shutil.rmtree(proc_dir, ignore_errors=True)
+    record.extra["reconstructed"] = True
 
 
 def _last_log_time(case: Path) -> float:
@@ -340,9 +325,9 @@ def _finish(record: RunRecord, out: Path, case: Path, spec: CaseSpec, cpu0: floa
     alpha_max = spec.scene.powder.alpha_max
     if worst.get("nan_seen"):
         problems.append("NaN or Inf in alpha.particles or Theta.particles")
-    if worst and (worst["alpha_min"] < 0 or worst["alpha_max"] > alpha_max + ALPHA_BOUND_SLACK):
-        problems.append(f"alpha.particles left [0, alphaMax + {ALPHA_BOUND_SLACK}] = [0, "
-                        f"{alpha_max + ALPHA_BOUND_SLACK}]: min {worst['alpha_min']:.4g}, "
+    if worst and (worst["alpha_min"] < 0 or worst["alpha_max"] > alpha_max + ALPHA_SLACK):
+        problems.append(f"alpha.particles left [0, alphaMax + {ALPHA_SLACK}] = [0, "
+                        f"{alpha_max + ALPHA_SLACK}]: min {worst['alpha_min']:.4g}, "
                         f"max {worst['alpha_max']:.4g}")
     if worst and worst["theta_min"] < 0:
         problems.append(f"Theta.particles < 0: {worst['theta_min']:.4g}")

@@ -29,6 +29,8 @@ def _g(x: float) -> str:
 #: atom types: 1 particles, 2 walls, 3 the temporary plug and lid (as walls, but never
 #: cohesive, so that no powder sticks to them when they are removed)
 N_TYPES = 3
+#: a VTK frame of the particles every this many outputs (10 frames over a run)
+OUTPUTS_PER_VTK_FRAME = 10
 
 
 def _pair_matrix(pp: float, pw: float, pt: float | None = None) -> str:
@@ -249,6 +251,9 @@ def main_deck(plan: DemPlan, layout: Layout, bed_dumps: bool) -> str:
     ]
     if bed_dumps:
         lines.append(f"dump bed all custom {plan.output_steps} dumps/bed.${{seg}}.txt id y")
+    # particles with their velocities for ParaView, one file per frame named by its step
+    lines.append(f"dump flow all custom/vtk {plan.output_steps * OUTPUTS_PER_VTK_FRAME} "
+                 "dumps/particles_*.vtk id type x y z vx vy vz radius")
     lines += [
         "variable nstall equal 0",
         "variable pprev equal -1",

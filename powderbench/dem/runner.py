@@ -15,14 +15,9 @@ Outputs in results/<scene>/dem/<level>[/<variant>]/: timeseries.csv and run.json
 """
 from __future__ import annotations
 
-import fcntl
 import math
 import os
-import resource
 import shutil
-import signal
-import subprocess
-import sys
 import time
 from dataclasses import asdict
 from pathlib import Path
@@ -32,7 +27,7 @@ import pandas as pd
 
 from ..geometry.stl import in_wavy_duct_jacket as stl_in_jacket, write_stl
 from ..paths import REPO
-from ..runs import RunRecord, archive, mass_balance_error, provenance, run_dir, write_timeseries
+from ..runs import RunRecord, archive, mass_balance_error, provenance, run_dir, supervise, write_timeseries
 from ..scenes import Scene, parse_scene, scene_hash
 from . import outputs
 from .deck import fill_deck, main_deck
@@ -42,11 +37,6 @@ from .plan import MAX_SETTLED_OVERLAP, DemPlan, full_size_projection, plan_run
 
 LIGGGHTS = "liggghts"
 ENGINE = "dem"
-#: a LIGGGHTS process whose screen output has not grown for this long (wall clock) is
-#: stopped and the run recorded "failed" with its last lines (issue 7: no hangs). Every
-#: phase prints a thermo line at least every plan.output_steps (1/100 of the run), so a
-#: healthy run is never silent this long at the levels' budgets.
-WATCHDOG_S = 300.0
 #: files and folders a run creates (and a fresh run removes); variant folders are kept
 RUN_FILES = ("meshes", "restart", "dumps", "in.fill", "in.main", "state.json", "run.json",
              "timeseries.csv", "settled.dump")
@@ -86,87 +76,6 @@ def _liggghts_command(np_ranks: int) -> list[str]:
     return cmd + exe_cmd
 
 
-# --------------------------------------------------------------------- process tree
-def _descendants(pid: int) -> list[int]:
-    children: dict[int, list[int]] = {}
-    for entry in os.listdir("/proc"):
-        if not entry.isdigit():
-            continue
-        try:
-            with open(f"/proc/{entry}/stat") as f:
-                fields = f.read().rsplit(")", 1)[1].split()
-            children.setdefault(int(fields[1]), []).append(int(entry))
-        except (OSError, IndexError, ValueError):
-            continue
-    out, todo = [], [pid]
-    while todo:
-        p = todo.pop()
-        out.append(p)
-        todo.extend(children.get(p, []))
-    return out
-
-
-def _rss_MiB(pids: list[int]) -> float:
-    """Sum over the processes of their peak resident memory so far (VmHWM): with MPI,
-    the ranks together."""
-    total = 0.0
-    for p in pids:
-        try:
-            with open(f"/proc/{p}/status") as f:
-                for line in f:
-                    if line.startswith("VmHWM:"):
-                        total += int(line.split()[1]) / 1024.0
-                        break
-        except OSError:
-            continue
-    return total
-
-
-def _pid_alive(pid: int | None) -> bool:
-    if not pid:
-        return False
-    try:
-        os.kill(pid, 0)
-    except OSError:
-        return False
-    return True
-
-
-# ------------------------------------------------------------------------- progress
-class Progress:
-    def __init__(self, label: str, enabled: bool):
-        self.label = label
-        self.enabled = enabled
-        self.tty = sys.stderr.isatty()
-        self.last = 0.0
-
-    def show(self, text: str, force: bool = False) -> None:
-        if not self.enabled:
-            return
-        now = time.monotonic()
-        if not force and now - self.last < (1.0 if self.tty else 10.0):
-            return
-        self.last = now
-        line = f"[{self.label}] {text}"
-        if self.tty:
-            sys.stderr.write("\r" + line[:160].ljust(160))
-        else:
-            sys.stderr.write(line + "\n")
-        sys.stderr.flush()
-
-    def done(self, text: str) -> None:
-        if self.enabled:
-            sys.stderr.write(("\r" if self.tty else "") + f"[{self.label}] {text}".ljust(80) + "\n")
-            sys.stderr.flush()
-
-
-def _fmt_s(s: float) -> str:
-    if not math.isfinite(s):
-        return "?"
-    s = int(s)
-    return f"{s // 3600}h{s % 3600 // 60:02d}m" if s >= 3600 else f"{s // 60}m{s % 60:02d}s"
-
-
 # ------------------------------------------------------------------------- the run
 class _Run:
     def __init__(self, scene: Scene, level: str, np_ranks: int, variant: str | None,
@@ -174,8 +83,8 @@ class _Run:
         self.scene, self.level, self.np = scene, level, max(1, int(np_ranks))
         self.variant, self.options = variant, options
         self.dir = run_dir(scene.name, ENGINE, level, variant)
-        self.progress = Progress(f"dem {scene.name}/{level}" + (f"/{variant}" if variant else ""),
-                                 progress)
+        self.progress = supervise.Progress(
+            f"dem {scene.name}/{level}" + (f"/{variant}" if variant else ""), progress, every_s=10.0)
         self.stop_after_chunks = stop_after_chunks
         self.peak_MiB = 0.0
         self.cpu_s = 0.0
@@ -241,58 +150,27 @@ class _Run:
         for k, v in variables.items():
             cmd += ["-var", k, str(v)]
         screen = self.dir / f"screen.{seg}.txt"
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        with open(screen, "w") as out:
-            proc = subprocess.Popen(cmd, cwd=self.dir, stdout=out, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, start_new_session=True)
-            size, changed = -1, time.monotonic()
-            stalled = False
-            try:
-                while proc.poll() is None:
-                    self.peak_MiB = max(self.peak_MiB, _rss_MiB(_descendants(proc.pid)))
-                    monitor(screen)
-                    now_size = screen.stat().st_size if screen.exists() else 0
-                    if now_size != size:
-                        size, changed = now_size, time.monotonic()
-                    elif time.monotonic() - changed > WATCHDOG_S:
-                        stalled = True
-                        _stop(proc)
-                        break
-                    time.sleep(0.5)
-            except BaseException:
-                _stop(proc)
-                # LIGGGHTS answers SIGTERM with a restart of its own; the run resumes from
-                # restart/main.<step>.restart instead
-                for p in self.dir.glob("restart_forced_liggghts_*.data"):
-                    p.unlink(missing_ok=True)
-                raise
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        self.cpu_s += (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        try:
+            outcome = supervise.run(cmd, self.dir, screen, on_tick=lambda: monitor(screen))
+        except BaseException:
+            # LIGGGHTS answers SIGTERM with a restart of its own; the run resumes from
+            # restart/main.<step>.restart instead
+            for p in self.dir.glob("restart_forced_liggghts_*.data"):
+                p.unlink(missing_ok=True)
+            raise
+        self.cpu_s += outcome.cpu_s
+        self.peak_MiB = max(self.peak_MiB, outcome.peak_memory_MiB)
         text = screen.read_text(errors="replace")
         version = outputs.engine_version(text)
         if version:
             self._version = version
-        if stalled:
+        if outcome.stalled:
             # an ERROR line: the phases report it as the run's failure message, verbatim
-            text += (f"\nERROR: watchdog: no new LIGGGHTS output for {WATCHDOG_S:g} s (wall "
-                     f"clock) in {seg}; stopped. Last output: "
+            text += (f"\nERROR: watchdog: no new LIGGGHTS output for {supervise.WATCHDOG_S:g} s "
+                     f"(wall clock) in {seg}; stopped. Last output: "
                      + " | ".join(text.strip().splitlines()[-5:]) + "\n")
             return -9, text
-        return proc.returncode, text
-
-
-def _stop(proc: subprocess.Popen) -> None:
-    if proc.poll() is not None:
-        return
-    try:
-        os.killpg(proc.pid, signal.SIGTERM)
-    except OSError:
-        pass
-    try:
-        proc.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
+        return outcome.returncode, text
 
 
 def _dpkg_version() -> str | None:
@@ -360,32 +238,11 @@ def run_one(scene: Scene, level: str, np: int = 1, *, variant: str | None = None
     """One run (one variant) in results/<scene>/dem/<level>[/<variant>]/."""
     options = options or DemOptions()
     run = _Run(scene, level, np, variant, options, progress, stop_after_chunks)
-    run.dir.mkdir(parents=True, exist_ok=True)
-    lock = open(run.dir / ".lock", "w")
     try:
-        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError:
-        raise DemRefusal(f"{run.dir}: another powderbench run holds this run directory; "
-                         "wait for it or stop it") from None
-    old_sigterm = signal.getsignal(signal.SIGTERM)
-
-    def on_term(signum, frame):
-        raise KeyboardInterrupt
-
-    try:
-        if threading_main():
-            signal.signal(signal.SIGTERM, on_term)
-        return _run_locked(run, fresh)
-    finally:
-        if threading_main():
-            signal.signal(signal.SIGTERM, old_sigterm)
-        fcntl.flock(lock, fcntl.LOCK_UN)
-        lock.close()
-
-
-def threading_main() -> bool:
-    import threading
-    return threading.current_thread() is threading.main_thread()
+        with supervise.run_lock(run.dir), supervise.sigterm_interrupts():
+            return _run_locked(run, fresh)
+    except supervise.RunLocked as err:
+        raise DemRefusal(str(err)) from None
 
 
 def _run_locked(run: _Run, fresh: bool) -> RunRecord:
@@ -402,13 +259,13 @@ def _run_locked(run: _Run, fresh: bool) -> RunRecord:
             previous = None
     same = previous is not None and _same(previous, run)
     if same and previous.status == "complete" and not fresh:
-        run.progress.done(f"up to date: {run.dir / 'run.json'} (pass --fresh to run again)")
+        run.progress.done(f"up to date: {run.dir / 'run.json'} (pass --force to run again)")
         return previous
     archived = None if fresh else archive.reuse(run.dir, lambda rec: _same(rec, run))
     if archived is not None:
         date, commit = archive.made_text(archived)
         run.progress.done(f"up to date: {run.dir / 'run.json'}, copied from the archive (made "
-                          f"{date} at commit {commit}; pass --fresh to run again)")
+                          f"{date} at commit {commit}; pass --force to run again)")
         return archived
     if fresh or not same:
         run.clean()
@@ -620,7 +477,7 @@ def _main_phase(run: _Run, plan: DemPlan, layout: Layout, state: dict) -> dict:
             eta = (plan.target_s - t) / rate if rate > 0 else math.inf
             run.progress.show(f"t = {t:.4g}/{plan.target_s:g} s ({100 * t / plan.target_s:.0f}%), "
                               f"{int(last['n_domain']):,} particles in the domain, "
-                              f"{int(last['n_out']):,} out, ETA {_fmt_s(eta)}")
+                              f"{int(last['n_out']):,} out, ETA {supervise.duration_text(eta)}")
 
         variables = {"restartfile": restart, "step0": step0, "step_end": step_end,
                      "nout0": nout0, "seg": seg, "nempty": nempty, "stall_chunks": stall_chunks}

@@ -124,12 +124,8 @@ CASES: tuple[Case, ...] = (
          Expect("completes"),
          ("operations.vibration.0.frequency_Hz=10000", "operations.vibration.0.amplitude_m=1e-6",
           "levels.smoke.simulated_time_s=0.002"),
-         reaches=Reach("steps_per_period", 40.0, "adjustableRunTime stretches steps to land on "
-                       "the 16 outputs per period (2.5 capped steps apart): 2.08 and 3.125 us "
-                       "instead of 2.5 us"),
-         known="the case writer caps the step at 1/(40 f) but writes 16 outputs per period, so "
-               "OpenFOAM's write-time adjustment takes 39 steps a period, not 40; the fix, a cap "
-               "that divides the output interval, is a change of the hashed continuum code"),
+         reaches=Reach("steps_per_period", 40.0, "the time-step cap or the output times "
+                       "stretched the steps")),
     Case("c_vib_zero_amplitude", "continuum", "vibrated_bed",
          "vibration at 25 Hz with zero amplitude",
          Expect("refused", "needs an amplitude"), ("operations.vibration.0.amplitude_m=0",),
@@ -149,10 +145,9 @@ CASES: tuple[Case, ...] = (
           "fill.mass_kg=5e-4"),),
     Case("c_courant_4x", "continuum", "hall_in625",
          "maxCo 1.2, 4 x the scenes' 0.3", Expect("completes"),
-         knobs={f"{_CASE}.MAX_COURANT": 1.2},
-         reaches=Reach("courant_max", 0.9, "the 2e-4 s maxDeltaT cap binds first"),
-         known="the maxDeltaT cap is a literal of continuum/case.py (CaseSpec.max_delta_t_s), "
-               "which no knob reaches: lifting it is a change of the hashed continuum code"),
+         # the step cap lifted too, or it binds before the Courant number does
+         knobs={f"{_CASE}.MAX_COURANT": 1.2, f"{_CASE}.MAX_DELTA_T_S": 2e-3},
+         reaches=Reach("courant_max", 0.9, "the time-step cap bound first")),
     Case("c_precession_20deg", "continuum", "wavy_duct",
          "gravity precessing on a 20 degree cone", Expect("completes"),
          ("operations.manipulation.precession_half_angle_deg=20",)),
