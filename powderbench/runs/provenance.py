@@ -37,6 +37,8 @@ CONTINUUM_FILES = ("scripts/build-openfoam.sh", "scripts/openfoam-run-env.sh")
 #: modules of runs/ that describe, copy or stamp results and make none: left out of the
 #: hash so that archiving or stamping code changes never mark results stale
 NOT_RESULT_CODE = ("powderbench/runs/archive.py", "powderbench/runs/provenance.py",
+                   # starts, watches and stops a solver; decides nothing of its result
+                   "powderbench/runs/supervise.py",
                    # how commands call and read an engine (powderbench/engines.py)
                    "powderbench/continuum/engine.py", "powderbench/dem/engine.py",
                    # --set overrides make a Scene, and the scene hash sees what they made
