@@ -26,6 +26,10 @@ def _run_options() -> dict[str, tuple[list[str], str]]:
     return out
 
 
+def _option_text(value: float) -> str:
+    return str(int(value)) if float(value).is_integer() and abs(value) >= 1 else f"{value:g}"
+
+
 class _Version(argparse.Action):
     """--version, asking git for the commit only when it is given."""
 
@@ -133,6 +137,9 @@ def cmd_run(args: argparse.Namespace) -> int:
             variant = None
             if args.set:
                 scene, variant = apply_overrides(scene, args.set)
+            # a run with options of its own goes to a folder of its own, beside the
+            # default run (an ensemble over --seed keeps every member)
+            variant = "_".join(filter(None, [variant] + [f"{k}_{_option_text(options[k])}" for k in sorted(options)])) or None
             records = engine.run(scene, args.level, args.np, force=args.force, variant=variant,
                                  options=options)
         except engines.NotApplicable as why:

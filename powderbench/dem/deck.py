@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 from .layout import Layout
+from .physics import TEMPLATE_SEEDS
 from .plan import DemPlan
 
 #: granular contact model (Hertz, tangential history, EPSD2 rolling friction)
@@ -158,9 +159,9 @@ def fill_deck(plan: DemPlan, layout: Layout, max_rounds: int = 12) -> str:
     lines += layout.region_commands
     lines += [
         "fix integr all nve/sphere",
-        f"fix pts all particletemplate/sphere 15485863 atom_type 1 density constant "
+        f"fix pts all particletemplate/sphere {TEMPLATE_SEEDS[0]} atom_type 1 density constant "
         f"{_g(plan.density_kg_m3)} radius constant {_g(plan.radius_m)}",
-        "fix pdd all particledistribution/discrete 15485867 1 pts 1.0",
+        f"fix pdd all particledistribution/discrete {TEMPLATE_SEEDS[1]} 1 pts 1.0",
         f"fix tscheck all check/timestep/gran {out_steps} 0.3 0.3 warn no",
         "thermo_style custom step atoms ke cpu f_tscheck[1] f_tscheck[2]",
         f"thermo {out_steps}",

@@ -20,7 +20,9 @@ class DemEngine(Engine):
     name, label = "dem", "DEM"
     size_unit, throughput_unit = "particles", "particle-steps/CPU s"
     color, marker = "#d62728", "s"
-    options = {"dt_fraction": "time step as a fraction of the Rayleigh time (default 0.2)"}
+    options = {"dt_fraction": "time step as a fraction of the Rayleigh time (default 0.2)",
+               "seed": "insertion seed, a prime > 10000 (default 32452843); a seed ensemble "
+                       "runs each seed as its own --set variant or study"}
     @property
     def RefusedScene(self):
         from .runner import RefusedScene
@@ -39,6 +41,8 @@ class DemEngine(Engine):
         """`options`: DemOptions fields, or the command line's names for them."""
         aliases = {"dt_fraction": "time_step_fraction"}
         opts = {aliases.get(k, k): v for k, v in (options or {}).items()}
+        if isinstance(opts.get("seed"), float) and opts["seed"].is_integer():
+            opts["seed"] = int(opts["seed"])        # the command line reads numbers as floats
         fields = set(DemOptions.__dataclass_fields__)
         unknown = sorted(set(opts) - fields)
         if unknown:

@@ -70,10 +70,28 @@ class DemOptions:
     insertion_overlap_check: bool = True  # LIGGGHTS insert/pack overlapcheck; off only to
                                         # test that an overlapping insertion is caught
 
+    def __post_init__(self) -> None:
+        check_seed(self.seed)
+
 
 class DemRefusal(ValueError):
     """A scene/level/option the DEM will not run; the message names field, value,
     allowed range and unit."""
+
+
+#: the seeds of the particle template and distribution (dem/deck.py): LIGGGHTS wants every
+#: random seed of an insertion different
+TEMPLATE_SEEDS = (15485863, 15485867)
+
+
+def check_seed(seed) -> None:
+    """LIGGGHTS takes a prime above 10000 as a random seed, different from the others."""
+    ok = isinstance(seed, int) and seed > 10000 and seed not in TEMPLATE_SEEDS and \
+        all(seed % k for k in range(2, math.isqrt(seed) + 1))
+    if not ok:
+        raise DemRefusal(f"options.seed = {seed!r}: allowed a prime > 10000 other than "
+                         f"{' and '.join(map(str, TEMPLATE_SEEDS))} (the particle template's); "
+                         "unit 1 (e.g. 32452843, 49979687, 86028121)")
 
 
 def shear_modulus(youngs_modulus_Pa: float, poisson_ratio: float) -> float:

@@ -1,0 +1,106 @@
+"""Both engines at a rank count other than 1 or 2 (3 ranks on this 2-core machine, MPI
+oversubscribed), on the slot hopper's smoke runs, and what a user opens of them.
+
+- Continuum: the metrics equal the serial run's within the smoke thresholds' tolerances
+  (comparisons/verify.py, the check the archive's reruns pass); measured here: mass out
+  equal to 1e-5. The case is reconstructed (fields in the case's own time folders, no
+  processor*/ left) and has a case.foam for ParaView.
+- DEM: a domain decomposition changes the order of the contact sums, and 453 colliding
+  particles amplify that as a new insertion seed does (measured: mass out 6.11-6.64 g over
+  five seeds, 6.29 g at 2 ranks, 6.47 g at 3; the Eq 39 rate 7% from the serial run's).
+  So the 3-rank metrics must lie inside the spread of serial runs over insertion seeds,
+  widened by the smoke tolerance, not within the tolerance of one serial run. Its
+  particle frames are VTK with velocities.
+"""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+from foamlib import FoamFile
+
+from powderbench import engines
+from powderbench.comparisons import collect, verify
+from powderbench.paths import REPO, RESULTS
+from powderbench.runs import RunRecord
+
+RANKS = 3
+SCENE = "slot_hopper"
+#: insertion seeds of the serial DEM ensemble, besides the default (primes, dem/physics.py)
+SEEDS = (49979687, 86028121, 104395301)
+
+
+def _cli(*args, env):
+    return subprocess.run([sys.executable, "-m", "powderbench.cli", *args], cwd=REPO, env=env,
+                          capture_output=True, text=True, timeout=900)
+
+
+@pytest.fixture(scope="module")
+def parallel_root(tmp_path_factory):
+    root = tmp_path_factory.mktemp("mpi")
+    env = dict(os.environ, POWDERBENCH_NO_ARCHIVE="1", POWDERBENCH_RESULTS=str(root))
+    for engine in ("continuum", "dem"):
+        serial = _cli("run", SCENE, "--engine", engine, "--level", "smoke", env=os.environ)
+        assert serial.returncode == 0, serial.stdout + serial.stderr
+        par = _cli("run", SCENE, "--engine", engine, "--level", "smoke", "--np", str(RANKS), env=env)
+        assert par.returncode == 0, par.stdout + par.stderr
+    for seed in SEEDS:
+        member = _cli("run", SCENE, "--engine", "dem", "--level", "smoke", "--seed", str(seed), env=env)
+        assert member.returncode == 0, member.stdout + member.stderr
+    return root
+
+
+def test_continuum_parallel_metrics_equal_serial(parallel_root):
+    run = parallel_root / SCENE / "continuum" / "smoke"
+    assert RunRecord.read(run).mpi_ranks == RANKS
+    verdict = verify.compare(RESULTS / SCENE / "continuum" / "smoke", run, SCENE, "continuum", "smoke")
+    assert verdict.ok, verify.report([verdict])
+
+
+# (the run row's column, the smoke thresholds' name for it)
+@pytest.mark.parametrize("metric,threshold", [("rate", "rate_kg_s"), ("drained_fraction", "drained_fraction")])
+def test_dem_parallel_metrics_inside_the_seed_spread(parallel_root, metric, threshold):
+    run = parallel_root / SCENE / "dem" / "smoke"
+    assert RunRecord.read(run).mpi_ranks == RANKS
+    tolerance = engines.get("dem").tolerances[threshold][0]
+    members = [_row(RESULTS / SCENE / "dem" / "smoke", None)] + \
+        [_row(parallel_root / SCENE / "dem" / "smoke" / f"seed_{s}", f"seed_{s}") for s in SEEDS]
+    values = [m[metric] for m in members]
+    value = _row(run, None)[metric]
+    assert min(values) * (1 - tolerance) <= value <= max(values) * (1 + tolerance), (value, values)
+
+
+def _row(directory, variant):
+    return collect.run_row(collect.read_run(directory, SCENE, "dem", "smoke", variant))
+
+
+def test_continuum_case_is_decomposed_and_reconstructed(parallel_root):
+    case = parallel_root / SCENE / "continuum" / "smoke" / "case"
+    decomposition = FoamFile(case / "system" / "decomposeParDict")
+    assert decomposition["numberOfSubdomains"] == RANKS
+    assert (case / "log.decomposePar").read_text().count("Processor ") >= RANKS
+    assert not list(case.glob("processor*"))
+    assert (case / "case.foam").exists()
+    rec = RunRecord.read(case.parent)
+    last = max((p for p in case.iterdir() if p.is_dir() and _is_time(p.name)), key=lambda p: float(p.name))
+    assert abs(float(last.name) - rec.simulated_s) <= 1e-6 + 1e-6 * rec.simulated_s
+    assert (last / "alpha.particles").exists() and rec.extra.get("reconstructed") is True
+
+
+def test_dem_writes_particle_frames(parallel_root):
+    frames = sorted(p for p in (parallel_root / SCENE / "dem" / "smoke" / "dumps").glob("particles_*.vtk")
+                    if "boundingBox" not in p.name)
+    assert len(frames) >= 5
+    text = frames[-1].read_text()
+    # LIGGGHTS writes vx vy vz as one vector field "v"
+    assert "POINTS" in text and "\nv 3 " in text and "\nradius 1 " in text
+
+
+def _is_time(name: str) -> bool:
+    try:
+        float(name)
+    except ValueError:
+        return False
+    return True
