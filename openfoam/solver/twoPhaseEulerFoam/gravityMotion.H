@@ -5,36 +5,33 @@ Class
     Foam::gravityMotion
 
 Description
-    Optional time-varying gravity for twoPhaseEulerFoam, read from
-    constant/gravityMotion.  Absent dictionary = stock behaviour: the object
-    is inactive and touches nothing (bit-for-bit the stock solver).
-
-    Stock twoPhaseEulerFoam reads g once and computes gh, ghf once (gh.H).
-    When active, update() is called after each ++runTime: it sets g(t) of
-    the new time, recomputes gh, ghf (same ghRef definition as gh.H, with
-    the new g) and sets p_rgh = p - rho*gh, so the physical pressure p is
-    continuous across the change of g (pU/pEqn.H and pUf/pEqn.H re-derive
-    p_rgh from p and rho = fluid.rho() the same way at each corrector).
-
-    type sinusoidal;   // paper Eq 31, the comparison model of vibration
-        frequency  f [Hz] (>= 0);  amplitude  a [m] (>= 0);
-        g(t) = g0 (1 - (a w^2/|g0|) sin(w t)),  w = 2 pi f
-    type precessing;   // paper Eq 34-37, cone of half-angle theta
-        halfAngle  theta [deg] in [0, 90);  omega  w [rad/s] (>= 0);
-        axis       cone axis, pointing "up" (default (0 1 0));
-        referenceDirection  horizontal direction of g at t = 0
-                   (default (0 0 1), or (1 0 0) if axis is along z);
+    Optional time-varying gravity for twoPhaseEulerFoam, from
+    constant/gravityMotion (absent: constant g, the stock solver). update(),
+    after each ++runTime, sets g(t) and recomputes gh, ghf and
+    p_rgh = p - rho gh (p continuous). g0 is constant/g.
+    type sinusoidal (paper Eq 31, with a w^2 divided by |g0|):
+        g(t) = g0 (1 - (a w^2/|g0|) sin(w t)),  w = 2 pi f;
+        frequency f [Hz] >= 0; amplitude a [m] >= 0.
+    type precessing (paper Eq 34-37, cone of half-angle theta about n):
         g(t) = |g0| (-cos(theta) n + sin(theta)(cos(w t) e1 + sin(w t) e2)),
-        n = axis, e1 = referenceDirection minus its n part, e2 = n x e1;
-        for n = (0 1 0): |g0| (sin th sin wt, -cos th, sin th cos wt) = Eq 35-37.
-        centrifugal  on|off (default on): paper Eq 38 on the particle phase
-        momentum only, alpha rho (-(W x (W x (r - origin)))), W = w*rotationAxis;
-        particlePhase <name>; origin (x y z) [m]; rotationAxis (default axis);
-        writeCentrifugalSource  on|off (default off): write the source as
-        field centrifugalSource.<particlePhase> [kg/m^2/s^2] (debug/testing).
-    g0 is constant/g.  Every step prints
-        gravityMotion: t = <t> g = (<gx> <gy> <gz>)
-    with 15 significant digits.
+        e1 = referenceDirection minus its n part, e2 = n x e1;
+        halfAngle theta [deg] in [0, 90); omega w [rad/s] >= 0;
+        axis n, "up" (default (0 1 0)); referenceDirection, g's horizontal
+        direction at t = 0 (default (0 0 1), or (1 0 0) if axis is along z);
+        centrifugal on|off (default on): paper Eq 38 on the particle momentum,
+        alpha rho (-(W x (W x (r - origin)))), W = w rotationAxis;
+        particlePhase <name>; origin [m]; rotationAxis (default axis);
+        writeCentrifugalSource on|off (default off): writes
+        centrifugalSource.<particlePhase> [kg/m^2/s^2].
+    Details: openfoam/README.md.
+
+Usage
+    constant/gravityMotion:
+        type        precessing;
+        halfAngle   10;
+        omega       6.283;
+        particlePhase particles;
+        origin      (0 0 0);
 
 SourceFiles
     gravityMotion.C

@@ -1,11 +1,12 @@
 /*---------------------------------------------------------------------------*\
-    powderbench: skeleton of libpowderbenchGranular.so (see the header).
+    powderbench: library information of libpowderbenchGranular.so (see the
+    header).
 \*---------------------------------------------------------------------------*/
 
 #include "powderbenchGranular.H"
 #include "defineDebugSwitch.H"
 
-// Compile-time check of the include paths sub-models will need: the kinetic
+// Compile-time check of the include paths the sub-models use: the kinetic
 // theory model and the two-phase system of twoPhaseEulerFoam v1912.
 #include "kineticTheoryModel.H"
 #include "twoPhaseSystem.H"

@@ -2,16 +2,17 @@
     powderbench: granular sub-models for Debian's twoPhaseEulerFoam v1912.
 
 Description
-    Skeleton of libpowderbenchGranular.so. Sub-models (one folder per model,
-    like the stock kineticTheoryModels families) are added later.
+    Library-wide information of libpowderbenchGranular.so (version string,
+    debug switch "powderbenchGranular"). The sub-models live in one folder
+    each, like the stock kineticTheoryModels families; see openfoam/README.md.
 
-    Load it in system/controlDict with
+Usage
+    In system/controlDict, with build/lib on LD_LIBRARY_PATH
+    (scripts/openfoam-run-env.sh):
         libs ("libpowderbenchGranular.so");
-    with build/lib on LD_LIBRARY_PATH (scripts/openfoam-run-env.sh).
-    Check that it loaded: no "Could not load" warning in the log, and with
-        DebugSwitches { powderbenchGranular 1; }
-    the solver's "Overriding DebugSwitches" list shows "powderbenchGranular"
-    without "(unregistered)" (the switch is registered by this library).
+
+SourceFiles
+    powderbenchGranular.C
 
 \*---------------------------------------------------------------------------*/
 

@@ -46,7 +46,7 @@ Foam::scalar Foam::powderbench::terminalVelocity
     }
     else
     {
-        Re = CdRe2/24.0;  // Stokes: above the root (see the header)
+        Re = CdRe2/24.0;  // Stokes: above the root (openfoam/README.md)
 
         for (int iter = 0; iter < maxNewtonIter; ++iter)
         {

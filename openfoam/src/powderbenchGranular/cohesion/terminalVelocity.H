@@ -2,19 +2,18 @@
     powderbench: terminal settling velocity of one sphere (paper Eq 27).
 
 Description
-        u_t = sqrt((4/3) ((rho_s - rho_g)/rho_g) d g / C_d)
-    with C_d from the paper's Eq 14 (Schiller-Naumann, 0.44 above Re = 1000)
-    evaluated at the terminal Reynolds number Re_t = rho_g d u_t/mu_g itself,
-    i.e. Eq 27 and Eq 14 solved together. Not the Stokes limit: for the
-    paper's AlSi10Mg (42 um, 2.7 g/cm3, air) Re_t is about 0.4, where the
-    Schiller-Naumann correction (1 + 0.15 Re^0.687) is about 8 %. No
-    voidage factor: Eq 27 is the single-particle velocity.
+        u_t = sqrt((4/3) ((rho_s - rho_g)/rho_g) d g / C_d)          (Eq 27)
+    with C_d of Eq 14 (Schiller-Naumann, 0.44 above Re = 1000) at the
+    terminal Reynolds number rho_g d u_t/mu_g itself, solved by Newton's
+    method in Re; single particle, no voidage factor. SI inputs; d, mu_g,
+    g > 0 and rho_s > rho_g > 0, else FatalError. Derivation:
+    openfoam/README.md.
 
-    Solved in Re: C_d Re^2 = (4/3) Ar, Ar = rho_g (rho_s - rho_g) g d^3/mu_g^2,
-    i.e. F(Re) = 24 Re + 3.6 Re^1.687 - (4/3) Ar = 0 for Re <= 1000 and
-    Re = sqrt((4/3) Ar/0.44) above. F is increasing and convex and the Stokes
-    value (4/3) Ar/24 lies above the root, so Newton's method from it
-    converges monotonically.
+Usage
+    powderbench::terminalVelocity(d, rhoS, rhoG, muG, mag(g))
+
+SourceFiles
+    terminalVelocity.C
 
 \*---------------------------------------------------------------------------*/
 
@@ -28,9 +27,8 @@ namespace Foam
 namespace powderbench
 {
 
-//- Terminal velocity [m/s] of one sphere; SI inputs. Stops the run
-//  (FatalError) for d, mu_g or g <= 0 or rho_s <= rho_g: Eq 27 has no
-//  settling velocity then and the cohesive pressure would divide by zero.
+//- Terminal velocity [m/s] of one sphere; SI inputs (FatalError outside
+//  the range above)
 scalar terminalVelocity
 (
     const scalar d,

@@ -2,13 +2,13 @@
     powderbench: reading sub-model coefficients with a clear failure.
 
 Description
-    readCheckedCoefficient(dict, key, model, positive) reads the scalar
-    `key` of `dict` and stops the run at start-up with a FatalIOError naming
-    the keyword, the model and the offending value when the keyword is
-    missing, negative, or (positive = true) zero. Used by the frictional
-    stress and cohesion models of libpowderbenchGranular, whose coefficients
-    are all non-negative physical constants: a typo must not run silently
-    with a default or a sign error.
+    readCheckedCoefficient(dict, key, model, positive) returns the scalar
+    `key` of `dict`; a missing, negative or (positive = true) zero value is a
+    FatalIOError at start-up naming the keyword, the model and the value.
+    Used by the frictional stress and cohesion models (openfoam/README.md).
+
+Usage
+    C0_ = powderbench::readCheckedCoefficient(coeffDict_, "C0", typeName);
 
 \*---------------------------------------------------------------------------*/
 

@@ -1,6 +1,6 @@
 /*---------------------------------------------------------------------------*\
     powderbench: corrected copy of v1912's JohnsonJacksonParticleSlip
-    (see the header for what changed and why). GPL v3, derived from
+    (differences from stock: openfoam/README.md). GPL v3, derived from
     Copyright (C) 2014-2016 OpenFOAM Foundation.
 \*---------------------------------------------------------------------------*/
 
@@ -23,8 +23,8 @@ namespace Foam
 
 void Foam::pbJohnsonJacksonParticleSlipFvPatchVectorField::zeroRefValue()
 {
-    // THE fix: partialSlip's refValue is the wall velocity of the no-slip
-    // part; stock left it uninitialised (random wall velocities).
+    // partialSlip's refValue is the wall velocity of the no-slip part;
+    // stock leaves it uninitialised (random wall velocities).
     this->refValue() = Zero;
 }
 

@@ -9,31 +9,18 @@ Class
     Foam::pbJohnsonJacksonParticleSlipFvPatchVectorField
 
 Description
-    Johnson-Jackson partial-slip condition for the particle velocity, type
-    name pbJohnsonJacksonParticleSlip. The slip physics (valueFraction) is
-    the stock one, unchanged:
-
-        c = pi alpha g0 phi sqrt(3 Theta) / (6 (nut - nuFric) alphaMax)
-        valueFraction = c/(c + deltaCoeffs)
-
-    What is fixed (shared notes/openfoam.md, "Second defect"): the stock
-    class builds its partialSlip base with the (patch, internalField)
-    constructor, which allocates refValue without initialising it; the wall
-    value is valueFraction*refValue + (1 - valueFraction)*tangential(U_P), so
-    the wall faces got random velocities (floating-point crash at step 2, or
-    a silent loss of most of the solids). The wall is at rest, so here
-    refValue is set to zero in EVERY constructor (dictionary, mapping, copy)
-    and after autoMap/rmap (faces created by mapping are zeroed too).
-
-    specularityCoefficient is required and must be in (0, 1]: a missing,
-    zero, negative or > 1 value is a FatalIOError naming keyword, patch and
-    value (for free slip, phi = 0, use the slip condition instead).
-
-    Optional wallFrictionAngle [deg, 0 <= delta < 90]: the Coulomb part of
-    Johnson & Jackson's (1987) wall condition, N_f tan(delta), with N_f the
-    frictional pressure of the case's own frictional stress model. The wall
-    stress balance is then solved for the slip speed directly (derivation
-    in openfoam/README.md); without the keyword the stock form is kept.
+    Johnson-Jackson (1987) partial-slip condition for the particle velocity
+    at a wall at rest. Without wallFrictionAngle, the stock slip:
+        c = pi alpha g0 phi sqrt(3 Theta)/(6 (nut - nuFric) alphaMax),
+        valueFraction = c/(c + deltaCoeffs);
+    with it, the Coulomb part N_f tan(delta) of the wall stress balance too,
+    solved for the slip speed (N = p_f/rho of the case's frictional model):
+        |u_w| = max(nut Delta |u_P| - N tan(delta), 0)/(nut Delta + k),
+        valueFraction = 1 - |u_w|/|u_P|.
+    Unlike stock, refValue is zero in every constructor and after mapping.
+    Entries: specularityCoefficient phi in (0, 1] (required);
+    wallFrictionAngle delta [deg] in [0, 90) (optional).
+    Derivation and the stock defect: openfoam/README.md.
 
 Usage
     walls
@@ -45,6 +32,9 @@ Usage
     }
     Needs the kineticTheory RAS model on the particle phase (gs0, nut,
     nuFric, Theta) and libs ("libpowderbenchGranular.so") in controlDict.
+
+SourceFiles
+    pbJohnsonJacksonParticleSlipFvPatchVectorField.C
 
 \*---------------------------------------------------------------------------*/
 

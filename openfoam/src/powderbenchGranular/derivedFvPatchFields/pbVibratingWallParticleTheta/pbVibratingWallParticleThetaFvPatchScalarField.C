@@ -1,7 +1,7 @@
 /*---------------------------------------------------------------------------*\
     powderbench: Johnson-Jackson Theta wall condition + vibration flux Q0
-    (paper Eq 28-30). Derivation of how Q0 enters the mixed condition: see
-    the header. GPL v3, derived from v1912's JohnsonJacksonParticleTheta,
+    (paper Eq 28-30). Derivation of how Q0 enters the mixed condition:
+    openfoam/README.md. GPL v3, derived from v1912's JohnsonJacksonParticleTheta,
     Copyright (C) 2014-2015 OpenFOAM Foundation.
 \*---------------------------------------------------------------------------*/
 
@@ -58,8 +58,8 @@ Foam::pbVibratingWallParticleThetaFvPatchScalarField::vibrationEnergyFlux
     // Paper Eq 29 (form of Viswanathan, from Richman's randomly fluctuating
     // boundary with only the wall-normal component kept):
     //     Q0 = (2/pi)^(1/2) 4 rho alpha g0 V_rms^2 (Theta + V_rms^2)^(1/2)
-    // Implemented as printed: Richman's and Viswanathan's texts were not
-    // available to check the prefactor (searched; not in the reachable corpora).
+    // Implemented as printed: Richman's and Viswanathan's texts could not
+    // be consulted to check the prefactor.
     // Units: kg m^-3 * m^2 s^-2 * m s^-1 = W m^-2, the unit of the wall
     // energy flux kappa dTheta/dn with OpenFOAM's dynamic kappa (the
     // Gidaspow/Syamlal/HrenyaSinclair conductivities carry rho):
@@ -303,7 +303,7 @@ void Foam::pbVibratingWallParticleThetaFvPatchScalarField::updateCoeffs()
            *magSqr(U)
            /(scalar(1) - sqr(restitutionCoefficient_));
 
-        // Stock: refGrad = 0. Vibration: see header, refGrad = Q0/kappa
+        // Stock: refGrad = 0. Vibration: refGrad = Q0/kappa (README)
         this->refGrad() = vibrationGrad;
 
         const scalarField c
@@ -315,7 +315,7 @@ void Foam::pbVibratingWallParticleThetaFvPatchScalarField::updateCoeffs()
             *sqrt(3.0*Theta)
             /max(4.0*kappa*alphaMax.value(), SMALL)
         );
-        // consistent: c*rho_p, in 1/m (header); stock: c as v1912
+        // consistent: c*rho_p, in 1/m (README); stock: c as v1912
         const scalarField cw
         (
             consistentDissipation_ ? scalarField(c*rho) : c

@@ -5,15 +5,14 @@
 
 Description
     readWallCoefficient(dict, keyword, patch, fieldName, lower, lowerIncluded,
-    upper) returns dict's plain scalar `keyword` and stops the run at
-    construction with a FatalIOError that names the keyword, the patch, the
-    field and the offending value when the keyword is missing or the value is
-    outside [lower, upper] (or (lower, upper] with lowerIncluded = false).
-    upper = GREAT means "no upper limit".
+    upper) returns dict's plain scalar `keyword`; missing, or outside
+    [lower, upper] ((lower, upper] with lowerIncluded = false; upper = GREAT:
+    no upper limit), it is a FatalIOError at construction naming the keyword,
+    the patch, the field and the value (openfoam/README.md).
 
-    Why not the stock dimensionedScalar(name, dimless, dict): its message for a
-    missing entry does not name the patch, and the stock range checks use
-    FatalError without the value.
+Usage
+    readWallCoefficient(dict, "specularityCoefficient", p, iF.name(),
+                        0, false, 1)       // (0, 1]
 
 \*---------------------------------------------------------------------------*/
 

@@ -6,29 +6,15 @@ Class
     Foam::kineticTheoryModels::frictionalStressModels::SrivastavaSundaresan
 
 Description
-    Frictional pressure (and its alpha derivative): Johnson-Jackson-Schaeffer,
-    paper Eq 19, delegated to OpenFOAM's own JohnsonJacksonSchaeffer model so
-    the formula exists once. Eq 19 switches the denominator to 0.05^p at
-    alpha >= alphaMax, where (alphaMax - alpha)^p has already fallen to 0, so
-    the printed pressure diverges just below alphaMax and drops back to a
-    finite value above it. OpenFOAM bounds (alphaMax - alpha) below by
-    alphaDeltaMin instead (the same value above alphaMax when alphaDeltaMin =
-    0.05, continuous and finite everywhere): OpenFOAM's form is followed.
-
-    Frictional viscosity (Srivastava & Sundaresan 2003, Powder Technol. 129,
-    72-85, "combined form"; MFIX implements it the same way):
-        mu_f = sqrt(2) p_f sin(phi) / (2 sqrt(S:S + Theta/d^2)),
-        S = D - tr(D) I/3.
-    The paper's Eq 32 prints sqrt(2) p_f sin(phi)/sqrt(D:D + Theta/d^2),
-    without the 1/2 of its own Schaeffer form, Eq 20: at Theta = 0 it would be
-    twice Schaeffer's viscosity, contradicting the source, so the source's form
-    is implemented. With J2 = tr(D)^2/3 - II(D) = S:S/2 (the invariant the
-    stock Schaeffer/JohnsonJacksonSchaeffer code uses):
-        nu_f = 0.5 (p_f/rho) sin(phi) / sqrt(J2 + Theta/(2 d^2)),
-    which equals the stock nu bit for bit at Theta = 0.
-
-    Theta is looked up from the registry (Theta.<phase>, owned by
-    kineticTheory), d from phase.d().
+    Frictional pressure p_f and dp_f/dalpha: Johnson-Jackson-Schaeffer (paper
+    Eq 19), delegated to OpenFOAM's JohnsonJacksonSchaeffer. Frictional
+    viscosity (Srivastava & Sundaresan 2003, Powder Technol. 129, 72-85,
+    "combined form"; paper Eq 32 with the 1/2 of Eq 20):
+        nu_f = 0.5 (p_f/rho) sin(phi)/sqrt(J2 + Theta/(2 d^2)),  J2 = S:S/2,
+    equal to the stock Schaeffer nu at Theta = 0. Theta is Theta.<phase>
+    of kineticTheory, d is phase.d().
+    Entries: Fr, eta, p >= 0; phi [deg] in [0, 90]; alphaDeltaMin > 0.
+    Departures from the printed Eq 19 and 32: openfoam/README.md.
 
 Usage (in kineticTheoryCoeffs)
     frictionalStressModel SrivastavaSundaresan;
@@ -36,6 +22,9 @@ Usage (in kineticTheoryCoeffs)
     {
         Fr 0.05; eta 2; p 5; phi 28.5; alphaDeltaMin 0.05;  // phi in degrees
     }
+
+SourceFiles
+    SrivastavaSundaresanFrictionalStress.C
 
 \*---------------------------------------------------------------------------*/
 

@@ -7,11 +7,17 @@ Class
     Foam::kineticTheoryModels::frictionalStressModels::muI
 
 Description
-    Frictional pressure p_f and dp_f/dalpha: OpenFOAM's own
-    JohnsonJacksonSchaeffer model (delegated). Frictional viscosity: the
-    shear stress is mu(I) p_f (Jop, Forterre & Pouliquen 2006), with the
-    inertial number I = |gamma| d/sqrt(p_f/rho_s); see openfoam/README.md for
-    the reduction to OpenFOAM's kinematic nu and the regularised branch.
+    Frictional pressure p_f and dp_f/dalpha: OpenFOAM's JohnsonJacksonSchaeffer
+    (delegated). Frictional viscosity: shear stress mu(I) p_f (Jop, Forterre &
+    Pouliquen 2006), I = |gamma| d/sqrt(p_f/rho_s),
+        mu(I) = (muS I0 + mu2 I + muInf I^2)/(I0 + I),
+        nu_f  = mu(I) (p_f/rho)/|gamma|,
+    and below the well-posedness bound I_N1 (regularised true)
+        mu(I) = sqrt(alphaReg/ln(A/I))   (Barker & Gray 2017, Eq 6.4).
+    Entries: muS, mu2, I0 > 0 with mu2 > muS; muInf >= 0 (default 0);
+    regularised (default true); alphaReg > 0 (default 1.9); Fr, eta, p,
+    phi [deg], alphaDeltaMin >= 0 as JohnsonJacksonSchaeffer.
+    Derivation: openfoam/README.md.
 
 Usage (in kineticTheoryCoeffs)
     frictionalStressModel muI;
