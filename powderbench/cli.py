@@ -175,7 +175,7 @@ def cmd_calibrate_c0(args: argparse.Namespace) -> int:
         value = getattr(args, name)
         if value is not None and not 0 <= value < len(ladder):
             _complain(f"ERROR --{name.replace('_', '-')} {value}: {scene.name} has "
-                  + (f"continuum rungs 0-{len(ladder) - 1} ([ladder] continuum_cell_size_m)"
+                  + (f"continuum rungs 0-{len(ladder) - 1} (ladder.continuum.cell_size_m)"
                      if ladder else "no continuum [ladder]"))
             return 2
     time_to_empty = args.time_to_empty
@@ -188,7 +188,7 @@ def cmd_calibrate_c0(args: argparse.Namespace) -> int:
             return 2
         time_to_empty = scene.fill.mass_kg / rate
         print(f"reference: {ladder[args.match_rung].level_name} "
-              f"(h = {ladder[args.match_rung].level.cell_size_m:g} m) at C0 = "
+              f"(h = {ladder[args.match_rung].level.continuum.cell_size_m:g} m) at C0 = "
               f"{scene.powder.cohesion.c0:g}: {1e3 * rate:.4g} g/s")
     if time_to_empty is None:
         _complain("ERROR give --time-to-empty (s) or --match-rung")

@@ -231,7 +231,7 @@ def run_row(run: Run) -> dict:
         return row
     depth = engine.depth_m(rec, scene) if references.is_plane(scene) else 1.0
     fill_factor = engine.fill_fraction(rec)
-    row.update(depth_m=depth, dem_fill_fraction=fill_factor,
+    row.update(depth_m=depth, fill_fraction=fill_factor,
                dem_diameter_m=(rec.extra.get("dem") or {}).get("diameter_m", math.nan))
     ts = run.ts
     if ts is not None and len(ts):

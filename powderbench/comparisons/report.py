@@ -58,8 +58,8 @@ def mass_figure(scene_name: str, rows: pd.DataFrame, st: Stamp, out: Path) -> Pa
         drained = (d[col].iloc[0] - d[col]) / depth * scale
         engine = engines.get(r.engine)
         label = r.engine + (f" ({r.variant})" if r.variant else "")
-        if _f(r.get("dem_fill_fraction")) < 1:
-            label += f" [{r.dem_fill_fraction:g} of the fill, d = {length_text(r.dem_diameter_m)}]"
+        if _f(r.get("fill_fraction")) < 1:
+            label += f" [{r.fill_fraction:g} of the fill, d = {length_text(r.dem_diameter_m)}]"
         rate = _f(r.get("rate"))
         if math.isfinite(rate):
             label += f"\n    Eq 39: {rate_text(rate, r.rate_unit, r.get('rate_stderr'))}"

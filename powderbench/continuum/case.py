@@ -26,10 +26,9 @@ FRICTION_FR, FRICTION_ETA, FRICTION_P, ALPHA_DELTA_MIN = 0.05, 2, 5, 0.05
 # passes alphaMinFriction; 1000 m2/s (stock) crashed the Hall funnel, 0.1 ran.
 MAX_NUT_M2_S = 0.1
 THETA_FLOOR_M2_S2 = 1e-8   # inflow value of Theta at open boundaries (kineticTheory bounds >= 0)
-MAX_COURANT = 0.3
-#: the step cap without vibration: the fluidisedBed tutorial's step, also the funnel's mean
-#: step (notes/openfoam.md)
-MAX_DELTA_T_S = 2e-4
+# maxCo and the step cap without vibration are the level's ([levels.X.continuum]
+# max_courant, max_time_step_s: by default 0.3 and 2e-4 s, the fluidisedBed tutorial's
+# step, also the funnel's mean step, notes/openfoam.md)
 #: bed-profile samples per vibration cycle, and steps per sample under vibration: the
 #: cap is a whole fraction of the sample interval, so adjustableRunTime never stretches
 #: or splits steps to land on a sample (48 steps per cycle, >= the 40 the paper's runs had)
@@ -69,7 +68,8 @@ class CaseSpec:
         return [v.frequency_Hz for v in self.scene.operations.vibration if v.frequency_Hz > 0]
 
     def max_delta_t_s(self) -> float:
-        return min([MAX_DELTA_T_S] + [1.0 / (SAMPLES_PER_CYCLE * STEPS_PER_SAMPLE * f)
+        return min([self.level.continuum.max_time_step_s]
+                   + [1.0 / (SAMPLES_PER_CYCLE * STEPS_PER_SAMPLE * f)
                                       for f in self._frequencies_Hz()])
 
     def sample_interval_s(self) -> float:
@@ -253,7 +253,7 @@ def write_constant(case: Path, spec: CaseSpec) -> None:
     # out (openfoam/solver/twoPhaseEulerFoam/granularTemperaturePressure.H), in every case
     _write(case / "constant/granularPressureGradient",
            {"thetaGradient": True, "particlePhase": "particles",
-            "alphaDense": spec.level.theta_gradient_dilute_alpha})
+            "alphaDense": spec.level.continuum.theta_gradient_dilute_alpha})
     _write(case / "constant/turbulenceProperties.air", {"simulationType": "laminar"})
     _write(case / "constant/turbulenceProperties.particles", {
         "simulationType": "RAS",
@@ -310,7 +310,7 @@ def kinetic_theory_coeffs(spec: CaseSpec) -> dict:
 
 def _slices(spec: CaseSpec) -> list[tuple[float, float]]:
     """(bottom, top) heights of the bed-profile slices (runs/measures.py definition)."""
-    thickness = bed_slice_thickness_m(spec.level.cell_size_m, spec.scene.powder.mean_diameter_m)
+    thickness = bed_slice_thickness_m(spec.level.continuum.cell_size_m, spec.scene.powder.mean_diameter_m)
     top = getattr(spec.scene.geometry, "height_m", None) or spec.scene.geometry.total_height_m
     n = math.ceil(top / thickness - 1e-9)
     return [(i * thickness, min(top, (i + 1) * thickness)) for i in range(n)]
@@ -353,10 +353,11 @@ def write_system(case: Path, spec: CaseSpec) -> None:
         "writeControl": "adjustableRunTime", "writeInterval": spec.end_time_s / 4,
         "purgeWrite": 0, "writeFormat": "binary", "writePrecision": 10,
         "writeCompression": False, "timeFormat": "general", "timePrecision": 10,
-        "runTimeModifiable": False, "adjustTimeStep": True, "maxCo": MAX_COURANT,
+        "runTimeModifiable": False, "adjustTimeStep": True,
+        "maxCo": spec.level.continuum.max_courant,
         "maxDeltaT": spec.max_delta_t_s(), "functions": functions})
     _write(case / "system/fvSchemes", FV_SCHEMES)
-    _write(case / "system/fvSolution", FV_SOLUTION)
+    _write(case / "system/fvSolution", fv_solution(spec.level))
     _write(case / "system/decomposeParDict", decomposition(spec))
     big = 10.0
     actions = []
@@ -427,20 +428,29 @@ FV_SCHEMES = {
     "snGradSchemes": {"default": "corrected", "bounded": "corrected"},
 }
 
-FV_SOLUTION = {
-    "solvers": {
-        '"alpha.*"': {"nAlphaCorr": 1, "nAlphaSubCycles": 2, "smoothLimiter": 0.1,
-                      "implicitPhasePressure": True, "solver": "smoothSolver",
-                      "smoother": "symGaussSeidel", "tolerance": 1e-9, "relTol": 0, "minIter": 1},
-        "p_rgh": {"solver": "GAMG", "smoother": "DIC", "tolerance": 1e-8, "relTol": 0},
-        "p_rghFinal": {"solver": "GAMG", "smoother": "DIC", "tolerance": 1e-8, "relTol": 0},
-        '"U.*"': {"solver": "smoothSolver", "smoother": "symGaussSeidel", "tolerance": 1e-5,
-                  "relTol": 0, "minIter": 1},
-        '"(h|e).*"': {"solver": "smoothSolver", "smoother": "symGaussSeidel", "tolerance": 1e-6,
+def fv_solution(level: Level) -> dict:
+    """fvSolution of one case, built from its level: the fluidisedBed tutorial's solvers
+    and PIMPLE loop, with the p_rgh / p_rghFinal tolerance and nOuterCorrectors of
+    [levels.X.continuum] (pressure_tolerance, outer_correctors)."""
+    c = level.continuum
+    pressure = {"solver": "GAMG", "smoother": "DIC", "tolerance": c.pressure_tolerance,
+                "relTol": 0}
+    return {
+        "solvers": {
+            '"alpha.*"': {"nAlphaCorr": 1, "nAlphaSubCycles": 2, "smoothLimiter": 0.1,
+                          "implicitPhasePressure": True, "solver": "smoothSolver",
+                          "smoother": "symGaussSeidel", "tolerance": 1e-9, "relTol": 0,
+                          "minIter": 1},
+            "p_rgh": pressure,
+            "p_rghFinal": dict(pressure),
+            '"U.*"': {"solver": "smoothSolver", "smoother": "symGaussSeidel", "tolerance": 1e-5,
                       "relTol": 0, "minIter": 1},
-        '"Theta.*"': {"solver": "smoothSolver", "smoother": "symGaussSeidel", "tolerance": 1e-6,
-                      "relTol": 0, "minIter": 1},
-    },
-    "PIMPLE": {"nOuterCorrectors": 3, "nCorrectors": 1, "nNonOrthogonalCorrectors": 0},
-    "relaxationFactors": {"equations": {'".*"': 1}},
-}
+            '"(h|e).*"': {"solver": "smoothSolver", "smoother": "symGaussSeidel",
+                          "tolerance": 1e-6, "relTol": 0, "minIter": 1},
+            '"Theta.*"': {"solver": "smoothSolver", "smoother": "symGaussSeidel",
+                          "tolerance": 1e-6, "relTol": 0, "minIter": 1},
+        },
+        "PIMPLE": {"nOuterCorrectors": c.outer_correctors, "nCorrectors": 1,
+                   "nNonOrthogonalCorrectors": 0},
+        "relaxationFactors": {"equations": {'".*"': 1}},
+    }

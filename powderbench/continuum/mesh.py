@@ -55,7 +55,7 @@ def _n(length_m: float, cell_m: float) -> int:
 def box_plan(g: VibratedBox, level: Level) -> MeshPlan:
     half = g.width_m / 2
     blocks = [Block2D(((-half, 0.0), (half, 0.0), (half, g.height_m), (-half, g.height_m)),
-                      (_n(g.width_m, level.cell_size_m), _n(g.height_m, level.cell_size_m)),
+                      (_n(g.width_m, level.continuum.cell_size_m), _n(g.height_m, level.continuum.cell_size_m)),
                       ("floor", "side_walls", "atmosphere", "side_walls"))]
     return MeshPlan(blocks, "planar", depth_m=g.depth_m)
 
@@ -66,7 +66,7 @@ def _points(segments, wall):
 
 def funnel_plan(g: ConicalFunnel, level: Level) -> MeshPlan:
     """Outlet region (inner and outer block), orifice, cone; r >= 0, wedge about y."""
-    c = level.cell_size_m
+    c = level.continuum.cell_size_m
     r_o, R_out, R_top = g.orifice_radius_m, g.outlet_radius_m, g.top_radius_m
     h_out = g.outlet_height_m()
     h_or = h_out + g.orifice_length_m
@@ -90,7 +90,7 @@ def funnel_plan(g: ConicalFunnel, level: Level) -> MeshPlan:
 
 def slot_plan(g: SlotHopper, level: Level) -> MeshPlan:
     """Full width (both halves): outlet in three blocks, slot, hopper trapezoid."""
-    c = level.cell_size_m
+    c = level.continuum.cell_size_m
     s, W_out, W = g.slot_width_m / 2, g.outlet_width_m / 2, g.top_width_m / 2
     h_out = g.outlet_height_m()
     h_sl = h_out + g.slot_length_m

@@ -15,7 +15,7 @@ Layout (y up, y = 0 at the outlet box's bottom, geometry/outline.py's heights):
 
 Resolution: the duct has max(4, ceil(gap / cell_size)) cells across its gap (at least 4,
 whatever the level) and max(16, wavelength / its cell width) layers per wavelength. The box
-blocks have ceil(length / cell_size) cells (level.cell_size_m is their mean cell size),
+blocks have ceil(length / cell_size) cells (level.continuum.cell_size_m is their mean cell size),
 graded geometrically from the duct's cell size next to the duct, so the cell size does not
 jump at the junctions; where that growth would exceed MAX_CELL_RATIO per cell, cells are
 added (this sets the count of coarse levels: about 9,600 cells at 1 mm and above).
@@ -131,7 +131,7 @@ def half_domain_selected(scene: Scene) -> bool:
 def duct_plan(scene: Scene, level: Level) -> DuctMeshPlan:
     g = scene.geometry
     assert isinstance(g, WavyDuct)
-    return wavy_duct_plan(g, level.cell_size_m, half_domain_selected(scene))
+    return wavy_duct_plan(g, level.continuum.cell_size_m, half_domain_selected(scene))
 
 
 def wavy_duct_plan(g: WavyDuct, cell_m: float, half_domain: bool = False) -> DuctMeshPlan:

@@ -7,12 +7,12 @@ a reduction that would fit), a time step above 0.3 of the Rayleigh time (with bo
 numbers), a fill the DEM cannot place.
 
 The reductions, each recorded with its factor on the particle count:
-- larger particles: d_dem = s d (levels.*.dem_diameter_scale), count / s^3;
+- larger particles: d_dem = s d (levels.*.dem.diameter_scale), count / s^3;
 - thin periodic slab (plane scenes): front and back walls become periodic boundaries
   and the depth is at most `slab_diameters` DEM diameters;
-- smaller fill (hoppers and the duct): levels.*.dem_fill_fraction of the fill, since the
+- smaller fill (hoppers and the duct): levels.*.dem.fill_fraction of the fill, since the
   discharge rate does not depend on the head (Beverloo; Mankoc et al. 2007);
-- smaller domain (the vibrated box): the box is dem_fill_fraction as wide, with the same
+- smaller domain (the vibrated box): the box is dem.fill_fraction as wide, with the same
   fill height and both side walls, since the bed height under vibration is local.
 """
 from __future__ import annotations
@@ -187,12 +187,12 @@ def plan_run(scene: Scene, level_name: str, options: DemOptions | None = None) -
         raise DemRefusal(f"level = {level_name!r}: not a level of scene '{scene.name}'; allowed: "
                          f"{', '.join(scene.levels)}")
     level = scene.levels[level_name]
-    where = f"levels.{level_name}"
+    where = f"levels.{level_name}.dem"
     g, powder = scene.geometry, scene.powder
     sel = select_models(scene)
     warnings: list[str] = list(sel.warnings)
 
-    s = level.dem_diameter_scale
+    s = level.dem.diameter_scale
     d_real = powder.mean_diameter_m
     d = d_real * s
     rho = powder.solid_density_kg_m3
@@ -207,7 +207,7 @@ def plan_run(scene: Scene, level_name: str, options: DemOptions | None = None) -
         n /= s ** 3
         reductions.append(Reduction(
             "larger particles", 1 / s ** 3,
-            f"d = {s:g} x {d_real:g} m = {d:.4g} m ({where}.dem_diameter_scale); the count "
+            f"d = {s:g} x {d_real:g} m = {d:.4g} m ({where}.diameter_scale); the count "
             f"falls by s^3; restitution, friction and rolling friction unchanged "
             f"(dimensionless); cohesion energy density x s (Bond number kept); Young's "
             f"modulus from the softening rule at the DEM diameter"))
@@ -221,24 +221,24 @@ def plan_run(scene: Scene, level_name: str, options: DemOptions | None = None) -
             f"= {slab / d:.3g} DEM diameters (scene depth {g.depth_m:g} m, at most "
             f"{options.slab_diameters:g} diameters)"))
         n *= slab / g.depth_m
-    f = level.dem_fill_fraction
+    f = level.dem.fill_fraction
     if isinstance(g, VibratedBox):
         width = g.width_m * f
         if f < 1:
             reductions.append(Reduction(
                 "smaller domain", f,
-                f"box {width:.4g} m wide instead of {g.width_m:g} m ({where}.dem_fill_fraction), "
+                f"box {width:.4g} m wide instead of {g.width_m:g} m ({where}.fill_fraction), "
                 f"same fill height and both side walls: the bed height under vibration is a "
                 f"local measure"))
         n *= f
         if width < 10 * d:
-            raise DemRefusal(f"{where}.dem_fill_fraction = {f!r}: the box would be {width:.3g} m "
+            raise DemRefusal(f"{where}.fill_fraction = {f!r}: the box would be {width:.3g} m "
                              f"wide, under 10 DEM diameters ({10 * d:.3g} m); allowed >= "
                              f"{10 * d / g.width_m:.3g}; unit 1")
     elif f < 1:
         reductions.append(Reduction(
             "smaller fill", f,
-            f"{f:g} of the fill ({where}.dem_fill_fraction): the discharge rate does not "
+            f"{f:g} of the fill ({where}.fill_fraction): the discharge rate does not "
             f"depend on the head (Beverloo; Mankoc et al. 2007); the time to empty does"))
         n *= f
     if isinstance(g, WavyDuct):
@@ -248,9 +248,9 @@ def plan_run(scene: Scene, level_name: str, options: DemOptions | None = None) -
             "would be a frictionless wall; the half domain is not used"))
     n_req = int(round(n))
     if n_req < 1:
-        raise DemRefusal(f"{where}.dem_fill_fraction = {f!r}: the DEM would insert no particle "
+        raise DemRefusal(f"{where}.fill_fraction = {f!r}: the DEM would insert no particle "
                          f"(real count {_fmt_count(n_real)}, reduced {n:.3g}); raise it; unit 1")
-    budget = level.dem_max_particles
+    budget = level.dem.max_particles
     if n_req > budget:
         raise DemRefusal(_budget_message(where, level, n_real, n_req, budget, reductions, g, d_real))
 
@@ -351,17 +351,17 @@ def plan_run(scene: Scene, level_name: str, options: DemOptions | None = None) -
 def _budget_message(where, level, n_real, n_req, budget, reductions, g, d_real) -> str:
     applied = "; ".join(f"{r.name} x {r.factor:.3g}" for r in reductions) or "none"
     fits = []
-    f = level.dem_fill_fraction
+    f = level.dem.fill_fraction
     f_fit = f * budget / n_req
     f_fit = math.floor(f_fit * 10 ** (2 - math.floor(math.log10(f_fit)))) / \
         10 ** (2 - math.floor(math.log10(f_fit)))
-    fits.append(f"{where}.dem_fill_fraction <= {f_fit:.3g} (now {f:g})")
-    s = level.dem_diameter_scale
+    fits.append(f"{where}.fill_fraction <= {f_fit:.3g} (now {f:g})")
+    s = level.dem.diameter_scale
     s_fit = math.ceil(s * (n_req / budget) ** (1 / 3) * 100) / 100
     if s_fit * d_real < g.passage_m() / 5:
-        fits.append(f"{where}.dem_diameter_scale >= {s_fit:.4g} (now {s:g})")
-    fits.append(f"{where}.dem_max_particles >= {n_req} (now {budget})")
-    return (f"{where}.dem_max_particles = {budget}: the reduced particle count {n_req:,} exceeds "
+        fits.append(f"{where}.diameter_scale >= {s_fit:.4g} (now {s:g})")
+    fits.append(f"{where}.max_particles >= {n_req} (now {budget})")
+    return (f"{where}.max_particles = {budget}: the reduced particle count {n_req:,} exceeds "
             f"the level's budget of {budget:,} particles (real count {_fmt_count(n_real)}; "
             f"reductions applied: {applied}); a reduction that would fit: " + ", or ".join(fits)
             + "; unit 1 (particles)")

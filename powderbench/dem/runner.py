@@ -553,7 +553,7 @@ def _timeseries(run: _Run, plan: DemPlan, layout: Layout, state: dict) -> pd.Dat
             snaps.update(outputs.read_dump_snapshots(run.dir / "dumps" / f"done.{seg}.txt"))
         settled = outputs.read_dump_table(run.dir / "settled.dump")
         snaps[fill["step0"]] = settled["y"].to_numpy()
-        slice_m = outputs.bed_slice_m(plan.scene.levels[plan.level_name].cell_size_m, plan.diameter_m)
+        slice_m = outputs.bed_slice_m(plan.scene.levels[plan.level_name].continuum.cell_size_m, plan.diameter_m)
         ts["bed_height_m"] = outputs.bed_height_series(
             snaps, list(frame["step"]), plan.particle_volume_m3, slice_m, layout.bed_area_m2,
             layout.domain_top_m)

@@ -112,9 +112,9 @@ def level_problems(scene: Scene) -> list[Problem]:
     if passage <= scene.powder.mean_diameter_m:
         return out  # size_problems already names the root cause
     for name, level in scene.levels.items():
-        d_dem = scene.powder.mean_diameter_m * level.dem_diameter_scale
+        d_dem = scene.powder.mean_diameter_m * level.dem.diameter_scale
         if d_dem >= passage:
-            out.append(Problem(f"levels.{name}.dem_diameter_scale", level.dem_diameter_scale,
+            out.append(Problem(f"levels.{name}.dem.diameter_scale", level.dem.diameter_scale,
                                f"scaled DEM particles ({d_dem:.6g} m) would not pass the "
                                f"opening of {passage:.6g} m; allowed < "
                                f"{passage / scene.powder.mean_diameter_m:.6g}; unit 1"))
@@ -193,35 +193,35 @@ def ladder_problems(scene: Scene) -> list[Problem]:
     if lad.base_level not in scene.levels:
         return [Problem("ladder.base_level", lad.base_level,
                         f"not a level of the scene; allowed: {', '.join(scene.levels)}")]
-    if lad.continuum_cell_size_m is not None:
-        out += _ratio_problems("ladder.continuum_cell_size_m", lad.continuum_cell_size_m, "m",
+    if lad.continuum.cell_size_m is not None:
+        out += _ratio_problems("ladder.continuum.cell_size_m", lad.continuum.cell_size_m, "m",
                                increasing=False, lower=0.0)
     # (values, finer is larger, lower bound, upper bound, lower bound allowed)
-    dem = {"dem_diameter_scale": (lad.dem_diameter_scale, False, 1.0, None, True),
-           "dem_fill_fraction": (lad.dem_fill_fraction, True, 0.0, 1.0, False)}
+    dem = {"diameter_scale": (lad.dem.diameter_scale, False, 1.0, None, True),
+           "fill_fraction": (lad.dem.fill_fraction, True, 0.0, 1.0, False)}
     varying = [k for k, (v, *_) in dem.items() if v is not None and len(v) > 1]
     if len(varying) > 1:
-        out.append(Problem("ladder.dem_diameter_scale", list(lad.dem_diameter_scale),
+        out.append(Problem("ladder.dem.diameter_scale", list(lad.dem.diameter_scale),
                            "a DEM ladder varies one knob, so that its refinement ratio is "
-                           "defined: give ladder.dem_fill_fraction (or this) as one value; "
+                           "defined: give ladder.dem.fill_fraction (or this) as one value; "
                            "unit 1"))
     for key, (values, increasing, lower, upper, inclusive) in dem.items():
         if values is None:
             continue
         if key in varying:
-            out += _ratio_problems(f"ladder.{key}", values, "1", increasing, lower, upper, inclusive)
+            out += _ratio_problems(f"ladder.dem.{key}", values, "1", increasing, lower, upper, inclusive)
         elif any(not _inside(v, lower, upper, inclusive) for v in values):
-            out.append(Problem(f"ladder.{key}", list(values),
+            out.append(Problem(f"ladder.dem.{key}", list(values),
                                f"must be {_bounds(lower, upper, inclusive)}; unit 1"))
-    if lad.dem_diameter_scale:
+    if lad.dem.diameter_scale:
         passage, d = scene.geometry.passage_m(), scene.powder.mean_diameter_m
-        big = max(lad.dem_diameter_scale)
+        big = max(lad.dem.diameter_scale)
         if big * d >= passage:
-            out.append(Problem("ladder.dem_diameter_scale", list(lad.dem_diameter_scale),
+            out.append(Problem("ladder.dem.diameter_scale", list(lad.dem.diameter_scale),
                                f"the largest DEM particles ({big * d:.6g} m) would not pass the "
                                f"opening of {passage:.6g} m; allowed < {passage / d:.6g}; unit 1"))
     if scene.sweep is not None and lad.sweep_value is None and \
-            (lad.continuum_cell_size_m or varying):
+            (lad.continuum.cell_size_m or varying):
         out.append(Problem("ladder.sweep_value", None,
                            f"the scene sweeps {scene.sweep.field}: say at which value the "
                            f"ladder runs; allowed: a number, e.g. one of "

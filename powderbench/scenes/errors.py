@@ -136,6 +136,22 @@ def resolve(root: type[BaseModel], loc: tuple) -> tuple[str, type[BaseModel] | N
     return ".".join(parts), parent, info
 
 
+def _in_table(model: type[BaseModel], key: str) -> list[str]:
+    """['continuum.cell_size_m'] for a key written at the level of `model` that is a field
+    of one of its tables, by its own name or prefixed with the table's name and '_' (the
+    flat layout of levels and ladders before their engine tables: cell_size_m at the top of
+    a level, the DEM keys as dem_<key>)."""
+    found = []
+    for table, info in model.model_fields.items():
+        members = _model_classes(info.annotation)
+        if len(members) != 1 or _is_container(info.annotation):
+            continue
+        for sub in members[0].model_fields:
+            if key in (sub, f"{table}_{sub}"):
+                found.append(f"{table}.{sub}")
+    return found
+
+
 def problems_from_validation(err: ValidationError, root: type[BaseModel]) -> list[Problem]:
     problems = []
     for e in err.errors():
@@ -144,6 +160,13 @@ def problems_from_validation(err: ValidationError, root: type[BaseModel]) -> lis
         value = e.get("input", _MISSING)
         kind = e["type"]
         if kind == "missing":
+            tables = _model_classes(info.annotation) if info is not None else []
+            if len(tables) == 1:
+                # a required table: say what it must hold
+                needs = [k for k, f in tables[0].model_fields.items() if f.is_required()]
+                problems.append(Problem(field, _MISSING, f"required table [{field}] is missing"
+                                        + (f"; it needs {', '.join(needs)}" if needs else "")))
+                continue
             tail = describe(info)
             problems.append(Problem(field, _MISSING,
                                     "required field is missing" + (f" ({tail})" if tail else "")))
@@ -151,6 +174,10 @@ def problems_from_validation(err: ValidationError, root: type[BaseModel]) -> lis
             valid = sorted(parent.model_fields) if parent else []
             near = difflib.get_close_matches(str(loc[-1]), valid, n=1, cutoff=0.5)
             hint = f"; did you mean '{near[0]}'?" if near else ""
+            moved = _in_table(parent, str(loc[-1])) if parent else []
+            if moved:
+                at = field.rsplit(".", 1)[0] + "." if "." in field else ""
+                hint = "; it belongs in a table: write it as " + " or ".join(at + m for m in moved)
             problems.append(Problem(field, value, f"unknown key{hint} (valid keys: {', '.join(valid)})"))
         elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
             problems.append(Problem(field, value, f"out of range; {describe(info)}"))

@@ -115,20 +115,41 @@ class Operations(_Strict):
     manipulation: Manipulation | None = None
 
 
+class ContinuumLevel(_Strict):
+    """The continuum's resolution and solver settings of one level ([levels.X.continuum])."""
+
+    cell_size_m: float = positive("m", "continuum mesh spacing")
+    theta_gradient_dilute_alpha: float = quantity(
+        "1", "solids fraction below which the -P grad(Theta) force fades out "
+        "(to 0 at half of it)", default=0.1, gt=0, lt=0.5)
+    max_courant: float = quantity("1", "largest Courant number of the adaptive time step "
+                                  "(controlDict maxCo)", default=0.3, gt=0, le=5)
+    max_time_step_s: float = positive(
+        "s", "time step cap without vibration (controlDict maxDeltaT); with vibration the "
+        "cap is also at most 1/(48 f)", default=2e-4)
+    pressure_tolerance: float = quantity(
+        "1", "p_rgh and p_rghFinal solver tolerance (fvSolution)", default=1e-8, gt=0, lt=1)
+    outer_correctors: int = quantity("1", "PIMPLE nOuterCorrectors", default=3, ge=1, le=50)
+
+
+class DemLevel(_Strict):
+    """The DEM's reductions of one level ([levels.X.dem])."""
+
+    diameter_scale: float = quantity(
+        "1", "DEM particle diameter / powder mean diameter", default=1.0, ge=1)
+    fill_fraction: float = fraction("share of the fill DEM inserts", default=1.0,
+                                    inclusive_upper=True)
+    max_particles: int = quantity("1", "particle budget of this level", default=20000, gt=0)
+
+
 class Level(_Strict):
     """One fidelity level. The resolution knobs are physical lengths and factors; each
-    engine adapter turns them into its own mesh or particle set."""
+    engine adapter turns them into its own mesh or particle set, reading its own table
+    ([levels.X.continuum], [levels.X.dem])."""
 
     simulated_time_s: float = positive("s", "simulated time at this level")
-    cell_size_m: float = positive("m", "continuum mesh spacing")
-    dem_diameter_scale: float = quantity(
-        "1", "DEM particle diameter / powder mean diameter", default=1.0, ge=1)
-    dem_fill_fraction: float = fraction("share of the fill DEM inserts", default=1.0,
-                                        inclusive_upper=True)
-    dem_max_particles: int = quantity("1", "particle budget of this level", default=20000, gt=0)
-    theta_gradient_dilute_alpha: float = quantity(
-        "1", "continuum: solids fraction below which the -P grad(Theta) force fades out "
-        "(to 0 at half of it)", default=0.1, gt=0, lt=0.5)
+    continuum: ContinuumLevel
+    dem: DemLevel = DemLevel()
 
 
 class Sweep(_Strict):
@@ -137,29 +158,42 @@ class Sweep(_Strict):
     values: tuple[float, ...]
 
 
+class ContinuumLadder(_Strict):
+    """The continuum rungs of a ladder ([ladder.continuum]): the mesh is refined."""
+
+    cell_size_m: tuple[float, ...] | None = quantity(
+        "m", "continuum mesh spacing of each rung, coarse to fine", default=None)
+    simulated_time_s: float | None = quantity(
+        "s", "simulated time of every continuum rung (default: the base level's)",
+        default=None, gt=0)
+
+
+class DemLadder(_Strict):
+    """The DEM rungs of a ladder ([ladder.dem]): one reduction is undone step by step."""
+
+    diameter_scale: tuple[float, ...] | None = quantity(
+        "1", "DEM diameter / powder diameter of each rung, coarse to fine (or one value for all)",
+        default=None)
+    fill_fraction: tuple[float, ...] | None = quantity(
+        "1", "DEM fill (box-width) share of each rung, coarse to fine (or one value for all)",
+        default=None)
+    simulated_time_s: float | None = quantity(
+        "s", "simulated time of every DEM rung (default: the base level's)", default=None, gt=0)
+    max_particles: int | None = quantity(
+        "1", "particle budget of every DEM rung (default: the base level's)", default=None, gt=0)
+
+
 class Ladder(_Strict):
     """Resolution ladders of one scene (issue 8): the rungs `powderbench sweep` runs, coarse
     to fine, each an ordinary level built from `base_level` with only the ladder's knob
-    changed. Continuum rungs refine the mesh; DEM rungs undo one reduction (larger
-    particles or a smaller fill / narrower box) step by step. A constant ratio between
-    rungs (>= 1.5, checks.py) is what Richardson extrapolation and Roache's GCI assume."""
+    changed. Continuum rungs ([ladder.continuum]) refine the mesh; DEM rungs ([ladder.dem])
+    undo one reduction (larger particles or a smaller fill / narrower box) step by step. A
+    constant ratio between rungs (>= 1.5, checks.py) is what Richardson extrapolation and
+    Roache's GCI assume."""
 
     base_level: str = Field("standard", description="level the rungs are built from")
-    continuum_cell_size_m: tuple[float, ...] | None = quantity(
-        "m", "continuum mesh spacing of each rung, coarse to fine", default=None)
-    continuum_simulated_time_s: float | None = quantity(
-        "s", "simulated time of every continuum rung (default: the base level's)",
-        default=None, gt=0)
-    dem_diameter_scale: tuple[float, ...] | None = quantity(
-        "1", "DEM diameter / powder diameter of each rung, coarse to fine (or one value for all)",
-        default=None)
-    dem_fill_fraction: tuple[float, ...] | None = quantity(
-        "1", "DEM fill (box-width) share of each rung, coarse to fine (or one value for all)",
-        default=None)
-    dem_simulated_time_s: float | None = quantity(
-        "s", "simulated time of every DEM rung (default: the base level's)", default=None, gt=0)
-    dem_max_particles: int | None = quantity(
-        "1", "particle budget of every DEM rung (default: the base level's)", default=None, gt=0)
+    continuum: ContinuumLadder = ContinuumLadder()
+    dem: DemLadder = DemLadder()
     sweep_value: float | None = Field(
         None, description="value of the scene's sweep field the ladder runs at (a scene with "
                           "a sweep runs its ladder at one point of it)")

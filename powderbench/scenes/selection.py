@@ -146,7 +146,7 @@ def select_models(scene: Scene) -> ModelSelection:
     add(Choice("theta_pressure_gradient", "continuum", True,
                "particle momentum gets -P grad(Theta) (Lun P), the part of grad p_s that v1912 "
                "twoPhaseEulerFoam leaves out (project solver, granularPressureGradient), faded "
-               "out below the level's theta_gradient_dilute_alpha (default 0.1)",
+               "out below the level's continuum.theta_gradient_dilute_alpha (default 0.1)",
                "every scene solves the same momentum equations; a heated wall pushes a packed "
                "bed only through grad(Theta), and where the powder is too dilute for kinetic "
                "theory's Theta to be set by collisions the force is faded out"))

@@ -69,7 +69,7 @@ class Case:
     expect: Expect
     overrides: tuple[str, ...] = ()   # FIELD=VALUE, as powderbench run --set
     #: engine settings that are not scene fields, "module.NAME": value, set for this case
-    #: only (e.g. the continuum's Courant number); they are part of the case's hash
+    #: only (e.g. the continuum's granular-temperature floor); they are part of the case's hash
     knobs: dict = field(default_factory=dict)
     options: dict = field(default_factory=dict)   # the engine's run options (Engine.run)
     fast: bool = False
@@ -145,8 +145,9 @@ CASES: tuple[Case, ...] = (
           "fill.mass_kg=5e-4"),),
     Case("c_courant_4x", "continuum", "hall_in625",
          "maxCo 1.2, 4 x the scenes' 0.3", Expect("completes"),
-         # the step cap lifted too, or it binds before the Courant number does
-         knobs={f"{_CASE}.MAX_COURANT": 1.2, f"{_CASE}.MAX_DELTA_T_S": 2e-3},
+         # the step cap lifted too, or it binds before the Courant number does (the case
+         # runs the smoke level, Case.level)
+         ("levels.smoke.continuum.max_courant=1.2", "levels.smoke.continuum.max_time_step_s=2e-3"),
          reaches=Reach("courant_max", 0.9, "the time-step cap bound first")),
     Case("c_precession_20deg", "continuum", "wavy_duct",
          "gravity precessing on a 20 degree cone", Expect("completes"),
@@ -213,8 +214,8 @@ CASES: tuple[Case, ...] = (
          Expect("refused", "zero gravity"), ("operations.gravity_m_s2=[0.0, 0.0, 0.0]",),
          fast=True),
     Case("d_gap_under_3d", "dem", "wavy_duct",
-         "duct gap 1 mm = 2.9 DEM diameters (dem_diameter_scale 10)",
-         Expect("warns", "jamming is expected"), ("levels.smoke.dem_diameter_scale=10",),
+         "duct gap 1 mm = 2.9 DEM diameters (dem.diameter_scale 10)",
+         Expect("warns", "jamming is expected"), ("levels.smoke.dem.diameter_scale=10",),
          fast=True),
     # --------------------------------------------- a solver that aborts, per engine
     # a corrupt input written on purpose: the run must end "failed" with the solver's own

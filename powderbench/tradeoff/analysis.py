@@ -100,7 +100,7 @@ class RungResult:
         r = self.rung
         if r.engine == "continuum":
             return f"{r.level_name} (h = {1000 * r.value:.3g} mm)"
-        what = "d scale" if r.knob == "dem_diameter_scale" else "fill"
+        what = "d scale" if r.knob == "dem.diameter_scale" else "fill"
         return f"{r.level_name} ({what} {r.value:g})"
 
 
@@ -521,7 +521,7 @@ def cost_fits(all_ladders: dict) -> list[Fit]:
             f = loglog_fit(name, "dem", "particles", [r.size for r in d.complete],
                            [r.cpu_per_sim_s for r in d.complete])
             out += [f] if f else []
-            if d.results and d.results[0].rung.knob == "dem_diameter_scale":
+            if d.results and d.results[0].rung.knob == "dem.diameter_scale":
                 f = loglog_fit(name, "dem", "diameter_m",
                                [_num(r.dem.get("diameter_m")) for r in d.complete],
                                [r.cpu_per_sim_s for r in d.complete])

@@ -109,7 +109,7 @@ def transfer_frame(reference_index: int = -1, root: Path = RESULTS,
     rows = []
     for rung in ladder:
         pts = trials(scene, rung.index, root)
-        rows.append({"rung": rung.level_name, "cell_size_m": rung.level.cell_size_m,
+        rows.append({"rung": rung.level_name, "cell_size_m": rung.level.continuum.cell_size_m,
                      "trials": pts, "reference_rate_kg_s": target,
                      "reference": f"{ladder[ref].level_name} at C0 = {scene.powder.cohesion.c0:g}"
                                   + (f" ({why})" if why else ""),

@@ -58,7 +58,7 @@ def load_study(path: Path = STUDY_FILE) -> Study:
 
 
 def rung_sets(study: Study, candidate: Candidate, h: float, scene: str) -> list[str]:
-    return [f"levels.{BASE_LEVEL}.cell_size_m={h}",
+    return [f"levels.{BASE_LEVEL}.continuum.cell_size_m={h}",
             f"levels.{BASE_LEVEL}.simulated_time_s={study.simulated_time_s}",
             *candidate.sets_for(scene)]
 

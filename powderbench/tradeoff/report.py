@@ -238,7 +238,7 @@ def convergence_figure(st: SceneTradeoff, stamp: str, out: Path) -> Path | None:
             ax.axhline(ref.value, color="0.6", ls=":", lw=1)
             ax.annotate(ref.name, (0.02, ref.value), xycoords=("axes fraction", "data"), fontsize=7)
         ax.set_xlabel("h (" + ("m" if engine == "continuum" or lad.results[0].rung.knob ==
-                               "dem_diameter_scale" else "1/fill") + ")")
+                               "dem.diameter_scale" else "1/fill") + ")")
         ax.set_ylabel(f"{METRICS[key][0]}, {unit}")
         ax.set_title(f"{engine}: {c.verdict if c else '–'}", fontsize=9)
     if not drawn:

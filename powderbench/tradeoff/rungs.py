@@ -35,7 +35,7 @@ class Rung:
     level_name: str           # "ladder<i>"
     level: Level
     scene: Scene              # the scene this rung runs (one level: level_name)
-    knob: str                 # the ladder field that varies, e.g. "continuum_cell_size_m"
+    knob: str                 # the ladder field that varies, e.g. "continuum.cell_size_m"
     value: float              # its value at this rung
     h: float                  # refinement parameter, -> 0 at the limit the ladder tends to
     h_rule: str
@@ -54,10 +54,10 @@ def dem_knob(scene: Scene) -> str | None:
     lad = scene.ladder
     if lad is None:
         return None
-    for key in ("dem_diameter_scale", "dem_fill_fraction"):
-        values = getattr(lad, key)
+    for key in ("diameter_scale", "fill_fraction"):
+        values = getattr(lad.dem, key)
         if values is not None and len(values) > 1:
-            return key
+            return f"dem.{key}"
     return None
 
 
@@ -65,7 +65,7 @@ def has_ladder(scene: Scene, engine: str) -> bool:
     lad = scene.ladder
     if lad is None:
         return False
-    return bool(lad.continuum_cell_size_m) if engine == "continuum" else dem_knob(scene) is not None
+    return bool(lad.continuum.cell_size_m) if engine == "continuum" else dem_knob(scene) is not None
 
 
 def _pick(values: tuple[float, ...] | None, i: int, default: float) -> float:
@@ -100,36 +100,39 @@ def rungs(scene: Scene, engine: str) -> list[Rung]:
     base = scene.levels[lad.base_level]
     out = []
     if engine == "continuum":
-        time_s = lad.continuum_simulated_time_s or base.simulated_time_s
-        for i, h in enumerate(lad.continuum_cell_size_m):
-            level = base.model_copy(update={"cell_size_m": h, "simulated_time_s": time_s})
+        time_s = lad.continuum.simulated_time_s or base.simulated_time_s
+        for i, h in enumerate(lad.continuum.cell_size_m):
+            level = base.model_copy(update={
+                "continuum": base.continuum.model_copy(update={"cell_size_m": h}),
+                "simulated_time_s": time_s})
             name = level_name(i)
             out.append(Rung(scene.name, engine, i, name, level, _rung_scene(scene, name, level),
-                            "continuum_cell_size_m", h, h,
+                            "continuum.cell_size_m", h, h,
                             "h = continuum cell size (m); the limit h -> 0 is the mesh-"
                             "converged continuum solution"))
         return out
     knob = dem_knob(scene)
-    n = len(getattr(lad, knob))
-    time_s = lad.dem_simulated_time_s or base.simulated_time_s
+    n = len(getattr(lad.dem, knob.removeprefix("dem.")))
+    time_s = lad.dem.simulated_time_s or base.simulated_time_s
     for i in range(n):
-        s = _pick(lad.dem_diameter_scale, i, base.dem_diameter_scale)
-        f = _pick(lad.dem_fill_fraction, i, base.dem_fill_fraction)
-        update = {"dem_diameter_scale": s, "dem_fill_fraction": f, "simulated_time_s": time_s}
-        if lad.dem_max_particles:
-            update["dem_max_particles"] = lad.dem_max_particles
-        level = base.model_copy(update=update)
+        s = _pick(lad.dem.diameter_scale, i, base.dem.diameter_scale)
+        f = _pick(lad.dem.fill_fraction, i, base.dem.fill_fraction)
+        dem = {"diameter_scale": s, "fill_fraction": f}
+        if lad.dem.max_particles:
+            dem["max_particles"] = lad.dem.max_particles
+        level = base.model_copy(update={"dem": base.dem.model_copy(update=dem),
+                                        "simulated_time_s": time_s})
         name = level_name(i)
-        if knob == "dem_diameter_scale":
+        if knob == "dem.diameter_scale":
             h, rule = s * scene.powder.mean_diameter_m, (
                 "h = DEM particle diameter (m); the limit h -> 0 stands for the real powder "
                 f"(d = {scene.powder.mean_diameter_m:g} m) where that is far below the coarse rungs")
         else:
-            h, rule = 1.0 / f, ("h = 1 / dem_fill_fraction (the fill or box-width reduction); "
+            h, rule = 1.0 / f, ("h = 1 / dem.fill_fraction (the fill or box-width reduction); "
                                 "the limit h -> 0 is an unlimited fill / an unbounded box, "
                                 "which the pseudo-steady rate and the local bed height stand for")
         out.append(Rung(scene.name, engine, i, name, level, _rung_scene(scene, name, level),
-                        knob, s if knob == "dem_diameter_scale" else f, h, rule))
+                        knob, s if knob == "dem.diameter_scale" else f, h, rule))
     return out
 
 

@@ -33,7 +33,7 @@ def g(scene):
 
 
 def _plan(scene, level="smoke", half=False):
-    return mesh3d.wavy_duct_plan(scene.geometry, scene.levels[level].cell_size_m, half)
+    return mesh3d.wavy_duct_plan(scene.geometry, scene.levels[level].continuum.cell_size_m, half)
 
 
 def _duct_blocks(plan):

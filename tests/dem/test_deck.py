@@ -91,12 +91,14 @@ def test_cli_refuses_an_over_budget_level(capsys, tmp_path):
         'name = "hall_in625"', 'name = "hall_in625_budget_test"')
     path = tmp_path / "hall_budget.toml"
     lines = text.split("[levels.smoke]")
-    smoke = lines[1].replace("dem_fill_fraction = 0.002", "dem_fill_fraction = 0.05")
+    # the first one after [levels.smoke] is its [levels.smoke.dem] fill_fraction
+    smoke = lines[1].replace("\nfill_fraction = 0.002\n", "\nfill_fraction = 0.05\n", 1)
+    assert smoke != lines[1]
     path.write_text(lines[0] + "[levels.smoke]" + smoke)
     with results_under(tmp_path / "results"):
         code = main(["run", str(path), "--engine", "dem", "--level", "smoke"])
     out = capsys.readouterr().err
-    assert code == 1 and "exceeds the level's budget" in out and "dem_fill_fraction <= " in out
+    assert code == 1 and "exceeds the level's budget" in out and "levels.smoke.dem.fill_fraction <= " in out
     assert (tmp_path / "results" / "hall_in625_budget_test").is_dir()
 
 

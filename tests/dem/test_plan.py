@@ -39,32 +39,33 @@ def test_plane_scenes_are_periodic_slabs_and_the_box_is_narrowed():
     assert any(r.name == "thin periodic slab" for r in slot.reductions)
     assert slot.slab_depth_m <= 5 * slot.diameter_m + 1e-12
     box = plan_run(load_scene("vibrated_bed"), "smoke")
-    f = load_scene("vibrated_bed").levels["smoke"].dem_fill_fraction
+    f = load_scene("vibrated_bed").levels["smoke"].dem.fill_fraction
     assert box.box_width_m == pytest.approx(0.4 * f)
     assert any(r.name == "smaller domain" for r in box.reductions)
 
 
-def _with_level(name, level, **changes):
+def _with_level(name, level, **dem):
     scene = load_scene(name)
     data = scene.model_dump(mode="json")
-    data["levels"][level].update(changes)
+    data["levels"][level]["dem"].update(dem)
     return parse_scene(data)
 
 
 def test_budget_refusal_names_count_budget_and_a_reduction_that_fits():
-    scene = _with_level("hall_in625", "standard", dem_fill_fraction=0.2)
+    scene = _with_level("hall_in625", "standard", fill_fraction=0.2)
     with pytest.raises(DemRefusal) as err:
         plan_run(scene, "standard")
     msg = str(err.value)
-    assert "levels.standard.dem_max_particles = 20000" in msg
+    assert "levels.standard.dem.max_particles = 20000" in msg
     assert "count 160,898 exceeds" in msg and "budget of 20,000 particles" in msg
-    assert "dem_fill_fraction <= " in msg and "dem_diameter_scale >= " in msg
+    assert "levels.standard.dem.fill_fraction <= " in msg
+    assert "levels.standard.dem.diameter_scale >= " in msg
     # the reduction it proposes does fit
-    fit = float(msg.split("dem_fill_fraction <= ")[1].split()[0])
-    assert plan_run(_with_level("hall_in625", "standard", dem_fill_fraction=fit), "standard")
-    s_fit = float(msg.split("dem_diameter_scale >= ")[1].split()[0])
-    plan = plan_run(_with_level("hall_in625", "standard", dem_fill_fraction=0.2,
-                                dem_diameter_scale=s_fit), "standard")
+    fit = float(msg.split("dem.fill_fraction <= ")[1].split()[0])
+    assert plan_run(_with_level("hall_in625", "standard", fill_fraction=fit), "standard")
+    s_fit = float(msg.split("dem.diameter_scale >= ")[1].split()[0])
+    plan = plan_run(_with_level("hall_in625", "standard", fill_fraction=0.2,
+                                diameter_scale=s_fit), "standard")
     assert plan.requested_particles <= 20000
 
 

@@ -52,7 +52,7 @@ def test_zero_gravity_is_refused_naming_field_range_and_unit():
 
 
 def test_a_duct_under_3_diameters_warns_of_jamming_and_is_not_refused():
-    scene, _ = apply_overrides(load_scene("wavy_duct"), ["levels.smoke.dem_diameter_scale=10"])
+    scene, _ = apply_overrides(load_scene("wavy_duct"), ["levels.smoke.dem.diameter_scale=10"])
     plan = plan_run(scene, "smoke")
     assert any("jamming is expected" in w and "geometry.duct_gap_m" in w for w in plan.warnings)
     normal, _ = apply_overrides(load_scene("wavy_duct"), [])

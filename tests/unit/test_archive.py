@@ -310,12 +310,12 @@ def test_every_run_a_scene_asks_for_is_listed_missing_until_made(tmp_path):
     assert asked == ["frequency_Hz_20.1", "frequency_Hz_25", "frequency_Hz_30", "frequency_Hz_37.1"]
     _put(results, _stamped(scene="vibrated_bed", scene_hash=scene_hash(bed), variant=asked[0]))
     _put(stored, _stamped(scene="vibrated_bed", scene_hash=scene_hash(bed),
-                          variant="frequency_Hz_37.1+dem_diameter_scale_2"))
+                          variant="frequency_Hz_37.1+diameter_scale_2"))
     with archive.archive_under(stored):
         runs = [r for r in collect.find_runs("smoke", ["vibrated_bed"], results) if r.engine == "dem"]
     status = {r.variant: r.status for r in runs}
     assert status == {asked[0]: "complete", asked[1]: "missing", asked[2]: "missing",
-                      asked[3]: "missing", "frequency_Hz_37.1+dem_diameter_scale_2": "complete"}
+                      asked[3]: "missing", "frequency_Hz_37.1+diameter_scale_2": "complete"}
     assert len(engines.variant_names("continuum", bed)) == 8   # 4 frequencies x 2 representations
 
 

@@ -44,12 +44,13 @@ def test_rung_scene_holds_one_level_built_from_standard():
     r = rungs(scene, "continuum")[1]
     assert set(r.scene.levels) == {"ladder1"} and r.scene.ladder is None
     lv = r.scene.levels["ladder1"]
-    assert lv.cell_size_m == scene.ladder.continuum_cell_size_m[1]
-    assert lv.simulated_time_s == scene.ladder.continuum_simulated_time_s
-    assert lv.dem_fill_fraction == scene.levels["standard"].dem_fill_fraction
+    assert lv.continuum.cell_size_m == scene.ladder.continuum.cell_size_m[1]
+    assert lv.simulated_time_s == scene.ladder.continuum.simulated_time_s
+    assert lv.dem == scene.levels["standard"].dem
+    assert lv.continuum.max_courant == scene.levels["standard"].continuum.max_courant
     # a rung's hash depends on its own level only: editing another rung keeps it
     data = scene.model_dump(mode="json")
-    data["ladder"]["continuum_cell_size_m"][2] = 1.3334e-3
+    data["ladder"]["continuum"]["cell_size_m"][2] = 1.3334e-3
     other = parse_scene(data)
     assert scene_hash(rungs(other, "continuum")[1].scene) == scene_hash(r.scene)
 
@@ -65,39 +66,39 @@ def test_vibrated_bed_ladder_runs_one_frequency_and_one_model():
 
 def test_ratio_below_minimum_is_refused(scene_data):
     data = scene_data("slot_hopper")
-    data["ladder"]["continuum_cell_size_m"] = [4e-3, 3e-3, 2.25e-3]
+    data["ladder"]["continuum"]["cell_size_m"] = [4e-3, 3e-3, 2.25e-3]
     (p,) = problems_of(data)
-    assert p.field == "ladder.continuum_cell_size_m" and p.value == [4e-3, 3e-3, 2.25e-3]
+    assert p.field == "ladder.continuum.cell_size_m" and p.value == [4e-3, 3e-3, 2.25e-3]
     text = str(p)
     assert "1.33333" in text and ">= 1.5" in text and "unit 1 (ratio of m)" in text
 
 
 def test_non_constant_ratio_is_refused(scene_data):
     data = scene_data("slot_hopper")
-    data["ladder"]["continuum_cell_size_m"] = [6e-3, 4e-3, 2e-3]
+    data["ladder"]["continuum"]["cell_size_m"] = [6e-3, 4e-3, 2e-3]
     (p,) = problems_of(data)
     assert "not constant" in str(p) and "1.5, 2" in str(p)
 
 
 def test_two_rungs_and_wrong_order_are_refused(scene_data):
     data = scene_data("slot_hopper")
-    data["ladder"]["continuum_cell_size_m"] = [4e-3, 2e-3]
+    data["ladder"]["continuum"]["cell_size_m"] = [4e-3, 2e-3]
     assert "at least 3 rungs" in str(problems_of(data)[0])
-    data["ladder"]["continuum_cell_size_m"] = [2e-3, 4e-3, 8e-3]
+    data["ladder"]["continuum"]["cell_size_m"] = [2e-3, 4e-3, 8e-3]
     assert "decreasing (coarse to fine)" in str(problems_of(data)[0])
 
 
 def test_dem_ladder_bounds_and_single_knob(scene_data):
     data = scene_data("conical_hopper")
-    data["ladder"]["dem_fill_fraction"] = [0.5, 1.0, 2.0]
+    data["ladder"]["dem"]["fill_fraction"] = [0.5, 1.0, 2.0]
     (p,) = problems_of(data)
-    assert p.field == "ladder.dem_fill_fraction" and "(0, 1]" in str(p) and "unit 1" in str(p)
+    assert p.field == "ladder.dem.fill_fraction" and "(0, 1]" in str(p) and "unit 1" in str(p)
     data = scene_data("hall_in625")
-    data["ladder"]["dem_fill_fraction"] = [0.001, 0.002, 0.004]
+    data["ladder"]["dem"]["fill_fraction"] = [0.001, 0.002, 0.004]
     (p,) = problems_of(data)
     assert "varies one knob" in str(p)
     data = scene_data("hall_in625")
-    data["ladder"]["dem_diameter_scale"] = [100.0, 50.0, 25.0]
+    data["ladder"]["dem"]["diameter_scale"] = [100.0, 50.0, 25.0]
     (p,) = problems_of(data)
     assert "would not pass the opening" in str(p)
 

@@ -145,9 +145,9 @@ def test_unknown_key_names_nearest(scene_data):
 
 def test_unknown_key_inside_a_level(scene_data):
     data = scene_data("hall_in625")
-    data["levels"]["smoke"]["cell_sise_m"] = 1e-3
+    data["levels"]["smoke"]["continuum"]["cell_sise_m"] = 1e-3
     p = only_problem(data)
-    assert p.field == "levels.smoke.cell_sise_m"
+    assert p.field == "levels.smoke.continuum.cell_sise_m"
     assert "did you mean 'cell_size_m'" in str(p)
 
 

@@ -62,7 +62,7 @@ def write_ladder(root: Path, scene, engine: str, rate=law_rate, skip=()) -> dict
     else:
         hs = [r.h for r in rs]
         sizes = dict(cells=[None] * len(rs),
-                     particles=[round(PARTICLES_FULL * r.level.dem_fill_fraction) for r in rs])
+                     particles=[round(PARTICLES_FULL * r.level.dem.fill_fraction) for r in rs])
     written = {}
     for i, (r, h) in enumerate(zip(rs, hs)):
         if i in skip:
