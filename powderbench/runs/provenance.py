@@ -42,7 +42,11 @@ NOT_RESULT_CODE = ("powderbench/runs/archive.py", "powderbench/runs/provenance.p
                    # how commands call and read an engine (powderbench/engines.py)
                    "powderbench/continuum/engine.py", "powderbench/dem/engine.py",
                    # --set overrides make a Scene, and the scene hash sees what they made
-                   "powderbench/scenes/overrides.py")
+                   "powderbench/scenes/overrides.py",
+                   # the schema's fields, ranges and messages: what they make of a scene
+                   # file (every value, defaults included) is what the scene hash is over
+                   "powderbench/scenes/schema.py", "powderbench/scenes/quantities.py",
+                   "powderbench/scenes/errors.py")
 #: the source files of a wmake tree: C++ and the wmake lists; wmake's generated folders
 #: (Make/linux64*/, lnInclude/) and anything else a build leaves are not sources
 _WMAKE_SUFFIXES = (".C", ".H")

@@ -101,12 +101,13 @@ def stop_group(proc: subprocess.Popen, grace_s: float = STOP_GRACE_S) -> None:
 
 def run(cmd: list[str], cwd: Path, log_path: Path, *, append: bool = False,
         on_tick: Callable[[], object] | None = None, tick_s: float = 0.5,
-        watchdog_s: float = WATCHDOG_S) -> Outcome:
+        watchdog_s: float | None = None) -> Outcome:
     """Run `cmd` in `cwd` with its output in `log_path`; every `tick_s` sample its memory
     and call `on_tick`. Progress is whatever `on_tick` returns (None: the log's size):
-    when it has not changed for `watchdog_s` the process group is stopped and the
+    when it has not changed for `watchdog_s` (default WATCHDOG_S) the process group is stopped and the
     outcome says `stalled`. An exception in the caller (Ctrl-C, SIGTERM turned into
     KeyboardInterrupt) stops the group and propagates."""
+    watchdog_s = WATCHDOG_S if watchdog_s is None else watchdog_s
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     peak, stalled = 0.0, False
     with open(log_path, "a" if append else "w") as log:

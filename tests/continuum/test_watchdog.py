@@ -1,5 +1,5 @@
 """The continuum watchdog (continuum/runner.py run_solver): a solver whose simulated time
-stops advancing for WATCHDOG_S of wall clock is killed, and the run comes back failed
+stops advancing for supervise.WATCHDOG_S of wall clock is killed, and the run comes back failed
 (exit -9) with the solver's last output and the watchdog's line, never as a hang.
 
 The solver is replaced by a Python process that prints two OpenFOAM time lines and then
@@ -11,6 +11,7 @@ import time
 from types import SimpleNamespace
 
 from powderbench.continuum import runner
+from powderbench.runs import supervise
 
 STALLING_SOLVER = ("import time\n"
                    "print('Time = 0.001', flush=True)\n"
@@ -20,13 +21,13 @@ STALLING_SOLVER = ("import time\n"
 
 
 def test_a_stalled_solver_is_stopped_and_reported(tmp_path, monkeypatch):
-    monkeypatch.setattr(runner, "WATCHDOG_S", 2.0)
+    monkeypatch.setattr(supervise, "WATCHDOG_S", 2.0)
     monkeypatch.setattr(runner, "foam_command",
                         lambda cmd, np_ranks: [sys.executable, "-c", STALLING_SOLVER])
     (tmp_path / "0").mkdir()
     spec = SimpleNamespace(end_time_s=1.0)
     t0 = time.monotonic()
-    rc, log, steps = runner.run_solver(tmp_path, spec, 1, "stall")
+    rc, log, steps, _ = runner.run_solver(tmp_path, spec, 1, "stall")
     waited = time.monotonic() - t0
     assert rc == -9
     assert steps == 2

@@ -75,7 +75,7 @@ def test_cli_refuses_a_time_step_above_03_before_any_compute(capsys, tmp_path):
     with results_under(tmp_path):
         code = main(["run", "conical_hopper", "--engine", "dem", "--level", "smoke",
                      "--dt-fraction", "0.45", "--set", "operations.run_time_s=3.0"])
-        where = run_dir("conical_hopper", "dem", "smoke", "run_time_s_3")
+        where = run_dir("conical_hopper", "dem", "smoke", "run_time_s_3_dt_fraction_0.45")  # options name a folder of their own
     text = capsys.readouterr().err
     assert code == 1 and "REFUSED conical_hopper" in text
     assert "of the Rayleigh time" in text and "<= 0.3" in text

@@ -12,6 +12,7 @@ from powderbench.dem.layout import build_layout
 from powderbench.dem.outputs import max_overlap_diameters
 from powderbench.dem.physics import DemOptions, DemRefusal
 from powderbench.dem.plan import plan_run
+from powderbench.runs import supervise
 from powderbench.scenes import load_scene
 
 
@@ -79,7 +80,7 @@ def test_insertion_overlap_check_reaches_the_deck_and_warns():
 
 
 def test_the_watchdog_stops_a_silent_process(tmp_path, monkeypatch):
-    monkeypatch.setattr(runner, "WATCHDOG_S", 1.5)
+    monkeypatch.setattr(supervise, "WATCHDOG_S", 1.5)
     monkeypatch.setattr(runner, "_liggghts_command", lambda np: ["bash", "-c", "echo started; sleep 60"])
     run = runner._Run(load_scene("conical_hopper"), "smoke", 1, None, DemOptions(), False, None)
     run.dir = tmp_path
