@@ -177,9 +177,14 @@ def _variant_value(variant: str | None, field_name: str) -> float | None:
     return float(m.group(1)) if m else None
 
 
-def vibration_of(scene: Scene, variant: str | None) -> tuple[float | None, float | None]:
-    """(frequency Hz, amplitude m) of the run's first vibration: from the variant name
+def vibration_of(scene: Scene, variant: str | None, record=None) -> tuple[float | None, float | None]:
+    """(frequency Hz, amplitude m) of the run's first vibration: as its run.json records
+    it, else (runs recorded before run.json carried it) from the variant name
     (frequency_Hz_25, amplitude_m_0, as the runners name sweeps and --set) or the scene."""
+    recorded = (record.extra.get("vibration") if record is not None else None)
+    if recorded is not None:
+        return ((recorded[0]["frequency_Hz"], recorded[0]["amplitude_m"]) if recorded
+                else (None, None))
     vib = scene.operations.vibration[0] if scene.operations.vibration else None
     f = _variant_value(variant, "frequency_Hz")
     a = _variant_value(variant, "amplitude_m")
@@ -221,7 +226,7 @@ def run_row(run: Run) -> dict:
         return row
     # an engine's "not applicable" stands for every case the scene asks for
     row["own"] = run.key in own_keys(scene) or run.status == engines.NOT_APPLICABLE
-    f, a = vibration_of(scene, run.variant)
+    f, a = vibration_of(scene, run.variant, rec)
     engine = engines.get(run.engine)
     row.update(frequency_Hz=f if (f and a) else math.nan,
                gamma=references.gamma(a, f, beverloo.gravity(scene)) if (f and a) else math.nan,

@@ -21,6 +21,7 @@ from ..runs import archive, provenance, supervise
 from ..runs.limits import ALPHA_SLACK, MASS_BALANCE_LIMIT
 from ..runs.record import RunRecord, children_cpu_s, children_peak_memory_MiB, run_dir, write_timeseries
 from ..scenes import Scene, scene_hash, select_models
+from ..scenes.overrides import sweep_runs, vibrations_of
 from ..scenes.geometry import ConicalFunnel, SlotHopper, VibratedBox, WavyDuct
 from . import outputs
 from .case import CaseSpec, _slices, write_case, write_fill
@@ -48,21 +49,17 @@ def code_hash() -> str:
 
 
 def variants(scene: Scene) -> list[Variant]:
-    """One case per vibration representation the scene asks for and per sweep value."""
+    """One case per vibration representation the scene asks for and per sweep value
+    (scenes/overrides.sweep_runs names them as every engine does)."""
     models = sorted({m for v in scene.operations.vibration if v.frequency_Hz > 0 and v.amplitude_m > 0
                      for m in v.models}) or [None]
-    sweep = scene.sweep
-    values = list(sweep.values) if sweep else [None]
     out = []
-    for value in values:
-        swept = scene if value is None else _with_value(scene, sweep.field, value)
+    for swept_name, swept in sweep_runs(scene):
         for model in models:
             # the variant's scene asks for its one representation only, so that run.json's
             # model list says what this case ran
             one = swept if model is None else _with_models(swept, model)
-            parts = []
-            if value is not None:
-                parts.append(f"{sweep.field.rsplit('.', 1)[-1]}_{value:g}")
+            parts = [swept_name] if swept_name else []
             if model is not None and len(models) > 1:
                 parts.append(model)
             out.append(Variant("_".join(parts) or None, one, model))
@@ -74,16 +71,6 @@ def _with_models(scene: Scene, model: str) -> Scene:
     for v in data["operations"]["vibration"]:
         if model in v["models"]:
             v["models"] = [model]
-    return Scene.model_validate(data)
-
-
-def _with_value(scene: Scene, dotted: str, value: float) -> Scene:
-    data = scene.model_dump()
-    node = data
-    keys = dotted.split(".")
-    for k in keys[:-1]:
-        node = node[int(k)] if k.isdigit() else node[k]
-    node[keys[-1]] = value
     return Scene.model_validate(data)
 
 
@@ -210,6 +197,7 @@ def _run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int,
                        target_simulated_s=spec.end_time_s,
                        models=[c.__dict__ for c in sel.for_engine("continuum")],
                        warnings=list(sel.warnings))
+    record.extra["vibration"] = vibrations_of(variant.scene)
     if variant.vibration_model:
         record.extra["vibration_model"] = variant.vibration_model
     previous = _previous(out)

@@ -28,7 +28,8 @@ import pandas as pd
 from ..geometry.stl import in_wavy_duct_jacket as stl_in_jacket, write_stl
 from ..paths import REPO
 from ..runs import RunRecord, archive, mass_balance_error, provenance, run_dir, supervise, write_timeseries
-from ..scenes import Scene, parse_scene, scene_hash
+from ..scenes import Scene, scene_hash
+from ..scenes.overrides import sweep_runs, vibrations_of
 from . import outputs
 from .deck import fill_deck, main_deck
 from .layout import Layout, build_layout
@@ -188,22 +189,10 @@ def _failure(text: str, rc: int, what: str) -> str:
 
 # ---------------------------------------------------------------------------- API
 def variants(scene: Scene) -> list[tuple[str | None, Scene]]:
-    """The runs a scene asks for: one per sweep value (variant '<field>_<value>', the
-    continuum side's naming), or the scene itself. The wall really moves in DEM, so there
-    are no variants per continuum vibration representation."""
-    sweep = scene.sweep
-    if sweep is None:
-        return [(None, scene)]
-    out = []
-    for value in sweep.values:
-        data = scene.model_dump(mode="json")
-        node = data
-        keys = sweep.field.split(".")
-        for k in keys[:-1]:
-            node = node[int(k)] if k.isdigit() else node[k]
-        node[keys[-1]] = value
-        out.append((f"{keys[-1]}_{value:g}", parse_scene(data, f"{scene.name} ({sweep.field} = {value:g})")))
-    return out
+    """The runs a scene asks for: one per sweep value (scenes/overrides.sweep_runs), or the
+    scene itself. The wall really moves in DEM, so there are no variants per continuum
+    vibration representation."""
+    return sweep_runs(scene)
 
 
 def run_scene(scene: Scene, level: str, np: int = 1, force: bool = False, *,
@@ -309,7 +298,7 @@ def _extra(plan: DemPlan, layout: Layout, run: _Run, state: dict | None = None) 
     summary = plan.summary()
     summary["reductions"] = summary["reductions"] + layout.reductions
     summary["neighbor_bin_m"] = layout.neighbor_bin_m
-    extra = {"dem": summary, "options": asdict(run.options),
+    extra = {"dem": summary, "options": asdict(run.options), "vibration": vibrations_of(run.scene),
              "layout_notes": layout.notes, "run_dir": str(run.dir.relative_to(REPO))
              if run.dir.is_relative_to(REPO) else str(run.dir)}
     if state:

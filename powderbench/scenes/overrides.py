@@ -71,3 +71,26 @@ def apply_overrides(scene, assignments: list[str]):
     # a --set run is one variant: the ladder (which may name a sweep value) plans other runs
     data["ladder"] = None
     return parse_scene(data, f"{scene.name} with --set {' '.join(assignments)}"), "+".join(names)
+
+
+def sweep_runs(scene) -> list[tuple[str | None, object]]:
+    """The runs a scene's sweep asks for, each (variant name '<field>_<value>', the scene
+    at that value), or [(None, scene)] without a sweep: one naming for every engine."""
+    from .loading import parse_scene
+    sweep = scene.sweep
+    if sweep is None:
+        return [(None, scene)]
+    leaf = sweep.field.rsplit(".", 1)[-1]
+    out = []
+    for value in sweep.values:
+        data = scene.model_dump(mode="json")
+        set_field(data, sweep.field, value)
+        out.append((variant_part(leaf, value),
+                    parse_scene(data, f"{scene.name} ({sweep.field} = {value:g})")))
+    return out
+
+
+def vibrations_of(scene) -> list[dict]:
+    """What a run's run.json says of its scene's vibration (wall, frequency_Hz,
+    amplitude_m, ...), so that a report reads it instead of parsing variant names."""
+    return [v.model_dump(mode="json") for v in scene.operations.vibration]
