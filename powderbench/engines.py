@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 import math
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 # ALPHA_SLACK is read from here by the engines so that a stress knob can set it for one case
@@ -125,6 +126,11 @@ class Engine:
 
     def vibration_model(self, record: RunRecord, frequency_Hz: float | None) -> str:
         return ""
+
+    def picture(self, run_dir: Path, scene: Scene, title: str, out: Path) -> Path | None:
+        """A PNG of the powder in the run at `out` (powderbench/pictures.py), or None when
+        the engine draws none or the run left nothing to draw."""
+        return None
 
     def full_run(self, record: RunRecord, scene: Scene) -> tuple[float, str]:
         """(CPU s, rule) of the whole operation (operations.run_time_s) at this run's size."""

@@ -391,6 +391,15 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
             p = bed_figure(scene_name, rows, st, figs_dir)
             if p:
                 figures.append((f"{scene_name}: bed height against frequency", p))
+        # the powder itself, where the runs' fields and frames are in the results root
+        for name in engines.models():
+            engine = engines.get(name)
+            variant = (engine.variants(scene) or [""])[0]
+            title = f"{scene_name}: {engine.label}" + (f" ({variant})" if variant else "")
+            p = engine.picture(root / scene_name / engine.name / level / variant, scene, title,
+                               figs_dir / f"{scene_name}_{engine.name}_picture.png")
+            if p:
+                figures.append((title, p))
     all_levels = {lv: (frame if lv == level else collect.summary_frame(lv, scenes, root))
                   for lv in sorted(set(collect.levels_present(root)) | {level},
                                    key=lambda x: {"smoke": 0, "standard": 1, "fine": 2}.get(x, 9))}

@@ -109,6 +109,15 @@ class ContinuumEngine(Engine):
             problems.append("mass balance")
         return not problems, ", ".join(parts) + (f"; OUT: {', '.join(problems)}" if problems else "")
 
+    def picture(self, run_dir: Path, scene: Scene, title: str, out: Path) -> Path | None:
+        from ..pictures import continuum_figure
+        try:
+            return continuum_figure(run_dir / "case", f"{title}: solids fraction",
+                                    scene.powder.alpha_max, scene.geometry.kind == "conical_funnel", out)
+        except (RuntimeError, OSError, ValueError) as err:    # no picture is no failure
+            print(f"no picture of {title}: {err}")
+            return None
+
     def size(self, record: RunRecord) -> float:
         return float(record.cells) if record.cells else math.nan
 

@@ -74,6 +74,10 @@ class DemEngine(Engine):
             parts.append(f"settled overlap {ov:.2g} d")
         return n == 0, ", ".join(parts) + ("" if n == 0 else "; OUT: particle balance")
 
+    def picture(self, run_dir, scene: Scene, title: str, out):
+        from ..pictures import particles_figure
+        return particles_figure(run_dir, f"{title}: particles by speed", out)
+
     def size(self, record: RunRecord) -> float:
         return float(record.particles) if record.particles else math.nan
 

@@ -1,0 +1,156 @@
+"""Pictures of the powder itself, for the report: a continuum case's solids fraction
+(alpha.particles over the mesh) at its first, middle and last written time, and DEM
+particles (coloured by speed) at a run's first and last VTK frame. The engines call these
+(Engine.picture); they draw what a run left in its results folder, so an archived run,
+which keeps only timeseries.csv and run.json, has no picture."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .reporting import pyplot
+
+
+# ------------------------------------------------------------------------- continuum
+def written_times(case: Path) -> list[Path]:
+    """The case's time folders holding alpha.particles, in time order."""
+    out = []
+    for p in case.iterdir() if case.is_dir() else []:
+        try:
+            t = float(p.name)
+        except ValueError:
+            continue
+        if (p / "alpha.particles").exists():
+            out.append((t, p))
+    return [p for _, p in sorted(out)]
+
+
+def continuum_cells(case: Path, time_dir: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(x, y, alpha) of the cells in the picture's plane: every cell of a planar or wedge
+    mesh, the layer nearest z = 0 of a 3D one. Cell centres are written by OpenFOAM's
+    own writeCellCentres into the time folder once."""
+    from foamlib import FoamFieldFile
+    from .continuum.foam import run_utility
+    if not (time_dir / "C").exists():
+        run_utility(["postProcess", "-func", "writeCellCentres", "-time", time_dir.name],
+                    case, "writeCellCentres.snapshot")
+    centres = np.asarray(FoamFieldFile(time_dir / "C").internal_field, dtype=float)
+    alpha = np.asarray(FoamFieldFile(time_dir / "alpha.particles").internal_field, dtype=float)
+    if alpha.ndim == 0:                  # a uniform field
+        alpha = np.full(len(centres), float(alpha))
+    z = centres[:, 2]
+    z0 = z[np.argmin(np.abs(z))]
+    layer = np.abs(z - z0) <= 1e-9 + 1e-6 * np.ptp(z) if np.ptp(z) > 0 else np.ones(len(z), bool)
+    # a 3D mesh has many z layers; a planar or wedge mesh one, kept whole
+    if len(np.unique(np.round(z / max(np.ptp(z), 1e-30), 6))) <= 2:
+        layer = np.ones(len(z), bool)
+    return centres[layer, 0], centres[layer, 1], alpha[layer]
+
+
+# ------------------------------------------------------------------------------ DEM
+def dem_frames(run_dir: Path) -> list[Path]:
+    """The run's particle frames (dumps/particles_<step>.vtk), in step order."""
+    frames = [p for p in (run_dir / "dumps").glob("particles_*.vtk") if "boundingBox" not in p.name]
+    return sorted(frames, key=lambda p: int(p.stem.rsplit("_", 1)[-1]))
+
+
+def read_vtk_frame(path: Path) -> dict[str, np.ndarray]:
+    """Points and point fields of a LIGGGHTS ASCII `dump custom/vtk` frame: 'points'
+    (n x 3) and each field by name (n x components)."""
+    tokens = path.read_text().split()
+    out: dict[str, np.ndarray] = {}
+    i = tokens.index("POINTS")
+    n = int(tokens[i + 1])
+    out["points"] = np.asarray(tokens[i + 3:i + 3 + 3 * n], dtype=float).reshape(n, 3)
+    if "FIELD" in tokens:
+        j = tokens.index("FIELD")
+        k = j + 3
+        for _ in range(int(tokens[j + 2])):
+            name, comps, count = tokens[k], int(tokens[k + 1]), int(tokens[k + 2])
+            values = np.asarray(tokens[k + 4:k + 4 + comps * count], dtype=float)
+            out[name] = values.reshape(count, comps)
+            k += 4 + comps * count
+    return out
+
+
+# ---------------------------------------------------------------------------- figures
+def _triangulation(x: np.ndarray, y: np.ndarray):
+    """A triangulation of the cell centres that covers the mesh and nothing else: Delaunay
+    triangles longer than twice the local cell size (the fourth-nearest centre of their
+    corners: a cell's longer side on a structured grid of stretched cells) span a gap or a
+    concave corner, and are masked."""
+    from matplotlib.tri import Triangulation
+    from scipy.spatial import cKDTree
+    pts = np.column_stack([x, y])
+    near, _ = cKDTree(pts).query(pts, k=min(5, len(pts)))
+    local = near[:, -1]
+    tri = Triangulation(x, y)
+    corners = tri.triangles
+    edges = np.stack([np.hypot(*(pts[corners[:, i]] - pts[corners[:, (i + 1) % 3]]).T)
+                      for i in range(3)], axis=1)
+    tri.set_mask(edges.max(axis=1) > 2.0 * local[corners].max(axis=1))
+    return tri
+
+
+def _marker_area(ax, size: float, extent: float) -> float:
+    """Scatter marker area (points^2) that draws a length `size` at the axes' scale, the
+    axes spanning `extent` (same unit)."""
+    width_pt = ax.get_window_extent().width * 72.0 / ax.figure.dpi
+    return max(0.5, (size / extent * width_pt) ** 2)
+
+
+def continuum_figure(case: Path, title: str, alpha_max: float, wedge: bool, out: Path) -> Path | None:
+    times = written_times(case)
+    if len(times) < 2:
+        return None
+    picks = [times[0], times[len(times) // 2], times[-1]]
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 3, figsize=(11, 4.6), sharex=True, sharey=True)
+    image = None
+    for ax, tdir in zip(axes, picks):
+        x, y, a = continuum_cells(case, tdir)
+        if wedge:                      # the axisymmetric funnel, mirrored about its axis
+            x, y, a = np.concatenate([x, -x]), np.concatenate([y, y]), np.concatenate([a, a])
+        x_mm, y_mm = 1e3 * x, 1e3 * y
+        ax.set_aspect("equal")
+        image = ax.tripcolor(_triangulation(x_mm, y_mm), a, shading="gouraud", cmap="viridis",
+                             vmin=0.0, vmax=alpha_max)
+        ax.set_title(f"t = {float(tdir.name):.4g} s")
+        ax.set_xlabel("x (mm)")
+    axes[0].set_ylabel("y (mm)")
+    fig.colorbar(image, ax=axes, label="solids fraction alpha.particles", shrink=0.85)
+    fig.suptitle(title)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def particles_figure(run_dir: Path, title: str, out: Path) -> Path | None:
+    frames = dem_frames(run_dir)
+    if len(frames) < 2:
+        return None
+    data = [read_vtk_frame(f) for f in (frames[0], frames[-1])]
+    speeds = [np.linalg.norm(d["v"], axis=1) if "v" in d else np.zeros(len(d["points"])) for d in data]
+    vmax = max(float(s.max()) if len(s) else 0.0 for s in speeds) or 1.0
+    pts = np.concatenate([d["points"] for d in data])
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(8.5, 4.6), sharex=True, sharey=True)
+    image = None
+    for ax, d, s, f in zip(axes, data, speeds, (frames[0], frames[-1])):
+        p = 1e3 * d["points"]
+        extent = 1e3 * max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]), 1e-12)
+        ax.set_xlim(1e3 * pts[:, 0].min(), 1e3 * pts[:, 0].max())
+        ax.set_ylim(1e3 * pts[:, 1].min(), 1e3 * pts[:, 1].max())
+        ax.set_aspect("equal")
+        diameter = 2e3 * float(np.median(d["radius"])) if "radius" in d and len(p) else extent / 100
+        image = ax.scatter(p[:, 0], p[:, 1], c=s, s=_marker_area(ax, diameter, extent),
+                           cmap="magma", vmin=0.0, vmax=vmax, linewidths=0)
+        ax.set_title(f"step {f.stem.rsplit('_', 1)[-1]}: {len(p):,} particles")
+        ax.set_xlabel("x (mm)")
+    axes[0].set_ylabel("y (mm)")
+    fig.colorbar(image, ax=axes, label="particle speed (m/s)", shrink=0.85)
+    fig.suptitle(title)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
