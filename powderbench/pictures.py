@@ -26,15 +26,11 @@ def written_times(case: Path) -> list[Path]:
     return [p for _, p in sorted(out)]
 
 
-def continuum_cells(case: Path, time_dir: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def continuum_cells(time_dir: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(x, y, alpha) of the cells in the picture's plane: every cell of a planar or wedge
-    mesh, the layer nearest z = 0 of a 3D one. Cell centres are written by OpenFOAM's
-    own writeCellCentres into the time folder once."""
+    mesh, the layer nearest z = 0 of a 3D one. Reads the cell centres OpenFOAM's
+    writeCellCentres left in the time folder (time_dir/C)."""
     from foamlib import FoamFieldFile
-    from .continuum.foam import run_utility
-    if not (time_dir / "C").exists():
-        run_utility(["postProcess", "-func", "writeCellCentres", "-time", time_dir.name],
-                    case, "writeCellCentres.snapshot")
     centres = np.asarray(FoamFieldFile(time_dir / "C").internal_field, dtype=float)
     alpha = np.asarray(FoamFieldFile(time_dir / "alpha.particles").internal_field, dtype=float)
     if alpha.ndim == 0:                  # a uniform field
@@ -100,16 +96,22 @@ def _marker_area(ax, size: float, extent: float) -> float:
     return max(0.5, (size / extent * width_pt) ** 2)
 
 
-def continuum_figure(case: Path, title: str, alpha_max: float, wedge: bool, out: Path) -> Path | None:
+def picked_times(case: Path) -> list[Path]:
+    """The first, middle and last written time of a case ([] with fewer than two)."""
     times = written_times(case)
-    if len(times) < 2:
+    return [times[0], times[len(times) // 2], times[-1]] if len(times) >= 2 else []
+
+
+def continuum_figure(case: Path, title: str, alpha_max: float, wedge: bool, out: Path) -> Path | None:
+    """The solids fraction at picked_times(case), whose folders hold the cell centres C."""
+    picks = picked_times(case)
+    if not picks:
         return None
-    picks = [times[0], times[len(times) // 2], times[-1]]
     plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(11, 4.6), sharex=True, sharey=True)
     image = None
     for ax, tdir in zip(axes, picks):
-        x, y, a = continuum_cells(case, tdir)
+        x, y, a = continuum_cells(tdir)
         if wedge:                      # the axisymmetric funnel, mirrored about its axis
             x, y, a = np.concatenate([x, -x]), np.concatenate([y, y]), np.concatenate([a, a])
         x_mm, y_mm = 1e3 * x, 1e3 * y

@@ -110,8 +110,13 @@ class ContinuumEngine(Engine):
         return not problems, ", ".join(parts) + (f"; OUT: {', '.join(problems)}" if problems else "")
 
     def picture(self, run_dir: Path, scene: Scene, title: str, out: Path) -> Path | None:
-        from ..pictures import continuum_figure
+        from ..pictures import continuum_figure, picked_times
+        from .foam import run_utility
         try:
+            for time_dir in picked_times(run_dir / "case"):
+                if not (time_dir / "C").exists():
+                    run_utility(["postProcess", "-func", "writeCellCentres", "-time", time_dir.name],
+                                run_dir / "case", "writeCellCentres.picture")
             return continuum_figure(run_dir / "case", f"{title}: solids fraction",
                                     scene.powder.alpha_max, scene.geometry.kind == "conical_funnel", out)
         except (RuntimeError, OSError, ValueError) as err:    # no picture is no failure

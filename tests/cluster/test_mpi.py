@@ -109,12 +109,14 @@ def _is_time(name: str) -> bool:
 def test_report_pictures_of_the_parallel_runs(parallel_root, tmp_path):
     # the report's pictures (powderbench/pictures.py) from what the runs left: the
     # reconstructed case's alpha field and the DEM's frames
-    from powderbench.pictures import continuum_figure, particles_figure, read_vtk_frame
+    from powderbench.pictures import read_vtk_frame
+    from powderbench.scenes import load_scene
+    scene = load_scene(SCENE)
     run = parallel_root / SCENE / "continuum" / "smoke"
-    png = continuum_figure(run / "case", "alpha", 0.62, False, tmp_path / "c.png")
+    png = engines.get("continuum").picture(run, scene, "alpha", tmp_path / "c.png")
     assert png and png.stat().st_size > 10_000
     dem = parallel_root / SCENE / "dem" / "smoke"
-    png = particles_figure(dem, "particles", tmp_path / "d.png")
+    png = engines.get("dem").picture(dem, scene, "particles", tmp_path / "d.png")
     assert png and png.stat().st_size > 10_000
     frame = read_vtk_frame(sorted((dem / "dumps").glob("particles_[0-9]*.vtk"))[0])
     n = len(frame["points"])
