@@ -34,6 +34,8 @@ THETA_FLOOR_M2_S2 = 1e-8   # inflow value of Theta at open boundaries (kineticTh
 #: or splits steps to land on a sample (48 steps per cycle, >= the 40 the paper's runs had)
 SAMPLES_PER_CYCLE = 16
 STEPS_PER_SAMPLE = 3
+#: the controlDict function that ends a run once the domain has drained (write_drain_stop)
+DRAIN_STOP = "stopWhenDrained"
 
 
 @dataclass
@@ -381,6 +383,24 @@ def write_fill(case: Path, spec: CaseSpec, fill_top_m: float, fill_bottom_m: flo
         "regions": ["boxToCell", {"box": ([-big, fill_bottom_m, -big], [big, fill_top_m, big]),
                                   "fieldValues": ["volScalarFieldValue", "alpha.particles", alpha,
                                                   "volScalarFieldValue", "alpha.air", 1.0 - alpha]}]})
+
+
+def write_drain_stop(case: Path, spec: CaseSpec, initial_mass_kg: float) -> None:
+    """With level.stop_at_mass_fraction set, OpenFOAM's runTimeControl ends the run (and
+    writes the fields) once the solids volume of the whole domain (the solidsVolume
+    function object) falls below that share of the fill's."""
+    fraction = spec.level.stop_at_mass_fraction
+    if fraction is None:
+        return
+    volume = fraction * initial_mass_kg / (spec.scene.powder.solid_density_kg_m3 * spec.mesh.volume_factor)
+    f = FoamFile(case / "system/controlDict")
+    with f:
+        f["functions", DRAIN_STOP] = _tokens({
+            "type": "runTimeControl", "libs": ["utilityFunctionObjects"],
+            "conditions": {"drained": {"type": "minMax", "functionObject": "solidsVolume",
+                                       "fields": ["volIntegrate(alpha.particles)"],
+                                       "mode": "minimum", "value": volume}},
+            "satisfiedAction": "end"})
 
 
 def decomposition(spec: CaseSpec) -> dict:

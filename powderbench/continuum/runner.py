@@ -24,7 +24,7 @@ from ..scenes import Scene, scene_hash, select_models
 from ..scenes.overrides import sweep_runs, vibrations_of
 from ..scenes.geometry import ConicalFunnel, SlotHopper, VibratedBox, WavyDuct
 from . import outputs
-from .case import CaseSpec, _slices, write_case, write_fill
+from .case import CaseSpec, _slices, write_case, write_drain_stop, write_fill
 from .foam import fatal_message, foam_command, run_utility, solver_version
 from .mesh import UnsupportedGeometry, mesh_plan
 
@@ -227,6 +227,7 @@ def _run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int,
             run_utility(["topoSet"], case, "topoSet")
         top, floor, m0 = plan_fill(case, spec)
         write_fill(case, spec, top, floor)
+        write_drain_stop(case, spec, m0)
         run_utility(["setFields"], case, "setFields")
         record.extra.update(initial_mass_kg=m0, fill_top_m=top, fill_bottom_m=floor,
                             requested_fill_mass_kg=scene.fill.mass_kg,
@@ -263,6 +264,18 @@ def _reconstruct(case: Path, record: RunRecord) -> None:
     for proc_dir in case.glob("processor*"):
         shutil.rmtree(proc_dir, ignore_errors=True)
     record.extra["reconstructed"] = True
+
+
+def _drain_stopped(case: Path) -> bool:
+    """Whether runTimeControl ended the run because the domain drained (write_drain_stop):
+    its condition's line in the solver log."""
+    log = case / "log.twoPhaseEulerFoam"
+    if not log.exists():
+        return False
+    with open(log, "rb") as f:           # the end of the log: a long run's is tens of MB
+        f.seek(max(0, log.stat().st_size - 200_000))
+        tail = f.read().decode(errors="replace")
+    return "drained condition satisfied" in tail and "Stopping calculation" in tail
 
 
 def _last_log_time(case: Path) -> float:
@@ -322,9 +335,14 @@ def _finish(record: RunRecord, out: Path, case: Path, spec: CaseSpec, cpu0: floa
     if record.mass_balance_error is not None and record.mass_balance_error > MASS_BALANCE_LIMIT:
         problems.append(f"mass balance error {record.mass_balance_error:.3g} > {MASS_BALANCE_LIMIT}")
     # OpenFOAM ends once less than half a time step remains (Time::run), so a complete run
-    # may stop up to one step short of endTime
+    # may stop up to one step short of endTime; a drained run ends where it drained
     last_dt = float(np.diff(frame.t_s.to_numpy()[-2:])[0]) if len(frame) > 1 else 0.0
-    if status == "complete" and record.simulated_s < spec.end_time_s - max(1e-6 * spec.end_time_s, last_dt):
+    drained = status == "complete" and _drain_stopped(case)
+    if drained:
+        record.extra["drained_stop"] = {"t_s": record.simulated_s,
+                                        "mass_fraction": spec.level.stop_at_mass_fraction}
+    if status == "complete" and not drained and \
+            record.simulated_s < spec.end_time_s - max(1e-6 * spec.end_time_s, last_dt):
         problems.append(f"solver stopped at t = {record.simulated_s} s before endTime {spec.end_time_s} s")
     if status == "complete" and not frame.empty and \
             float(frame.t_s.iloc[-1]) < solver_s - max(1e-6 * spec.end_time_s, 2 * last_dt):

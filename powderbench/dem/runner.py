@@ -415,12 +415,19 @@ def _restart_points(run: _Run, state: dict) -> list[tuple[int, int]]:
     return sorted(points, reverse=True)
 
 
+def _empty_fraction(run: _Run, plan: DemPlan) -> float:
+    """The share of the fill below which the run ends as emptied: the level's
+    stop_at_mass_fraction, else the option empty_fraction."""
+    level = run.scene.levels[run.level].stop_at_mass_fraction
+    return level if level is not None else plan.options.empty_fraction
+
+
 def _main_phase(run: _Run, plan: DemPlan, layout: Layout, state: dict) -> dict:
     fill = state["fill"]
     step0 = fill["step0"]
     steps_total = max(1, round(plan.target_s / plan.dt_s))
     step_end = step0 + steps_total
-    nempty = math.floor(plan.options.empty_fraction * fill["inserted"]) if layout.has_outlet else -1
+    nempty = math.floor(_empty_fraction(run, plan) * fill["inserted"]) if layout.has_outlet else -1
     stall_chunks = 1_000_000_000
     if layout.passage_exit_m is not None:
         stall_s = max(plan.options.stall_s,
@@ -558,7 +565,7 @@ def _finish(run: _Run, plan: DemPlan, layout: Layout, state: dict) -> RunRecord:
     last = ts.iloc[-1]
     done = state["done"]
     simulated = (done["step"] - fill["step0"]) * plan.dt_s
-    emptied = layout.has_outlet and done["ndom"] <= math.floor(plan.options.empty_fraction * inserted)
+    emptied = layout.has_outlet and done["ndom"] <= math.floor(_empty_fraction(run, plan) * inserted)
     reached = done["step"] >= fill["step0"] + round(plan.target_s / plan.dt_s)
     status, message = "complete", ""
     warnings = list(plan.warnings)
@@ -591,7 +598,7 @@ def _finish(run: _Run, plan: DemPlan, layout: Layout, state: dict) -> RunRecord:
         warnings.append("the fill did not settle below the kinetic-energy threshold within "
                         f"{plan.options.max_settle_s:g} s")
     if emptied and not reached:
-        message = message or f"emptied at t = {simulated:.4g} s (under {plan.options.empty_fraction:g} of the fill left)"
+        message = message or f"emptied at t = {simulated:.4g} s (under {_empty_fraction(run, plan):g} of the fill left)"
 
     particle_steps = fill["particle_steps"]
     for s in state["segments"]:

@@ -43,10 +43,11 @@ NOT_RESULT_CODE = ("powderbench/runs/archive.py", "powderbench/runs/provenance.p
                    "powderbench/continuum/engine.py", "powderbench/dem/engine.py",
                    # --set overrides make a Scene, and the scene hash sees what they made
                    "powderbench/scenes/overrides.py",
-                   # the schema's fields, ranges and messages: what they make of a scene
-                   # file (every value, defaults included) is what the scene hash is over
+                   # the schema's fields, ranges, checks and messages: what they make of a
+                   # scene file (every value, defaults included) is what the scene hash is
+                   # over, and a refusal is no result
                    "powderbench/scenes/schema.py", "powderbench/scenes/quantities.py",
-                   "powderbench/scenes/errors.py")
+                   "powderbench/scenes/errors.py", "powderbench/scenes/checks.py")
 #: the source files of a wmake tree: C++ and the wmake lists; wmake's generated folders
 #: (Make/linux64*/, lnInclude/) and anything else a build leaves are not sources
 _WMAKE_SUFFIXES = (".C", ".H")

@@ -53,8 +53,11 @@ def scene_hash(scene: Scene) -> str:
     """Stable hash of the scene's validated content (defaults included), for reuse checks.
 
     The ladder is left out: it plans extra runs and changes none, so adding or editing it
-    keeps every existing result of the scene valid (each rung hashes its own scene)."""
-    canonical = json.dumps(scene.model_dump(mode="json", exclude={"ladder"}), sort_keys=True)
+    keeps every existing result of the scene valid (each rung hashes its own scene). So are
+    unset optional keys (None): a new optional key leaves every scene that does not set it
+    with the hash it had."""
+    canonical = json.dumps(scene.model_dump(mode="json", exclude={"ladder"}, exclude_none=True),
+                           sort_keys=True)
     return hashlib.sha256(canonical.encode()).hexdigest()[:16]
 
 

@@ -148,6 +148,10 @@ class Level(_Strict):
     ([levels.X.continuum], [levels.X.dem])."""
 
     simulated_time_s: float = positive("s", "simulated time at this level")
+    stop_at_mass_fraction: float | None = quantity(
+        "1", "end the run early once the mass in the domain falls below this share of the "
+        "fill (Eq 40 takes 0.01); simulated_time_s stays the longest it runs",
+        default=None, gt=0, lt=1)
     continuum: ContinuumLevel
     dem: DemLevel = DemLevel()
 
