@@ -240,19 +240,22 @@ def run_row(run: Run) -> dict:
                dem_diameter_m=(rec.extra.get("dem") or {}).get("diameter_m", math.nan))
     ts = run.ts
     if ts is not None and len(ts):
-        rate = metrics.discharge_rate(ts) if "discharge" in scene.measure else None
+        col = metrics.mass_column(ts, metrics.whole_domain(scene))
+        rate = metrics.discharge_rate(ts, col) if "discharge" in scene.measure else None
         row.update(rate=rate.rate_kg_s / depth if rate else math.nan,
                    rate_stderr=rate.stderr_kg_s / depth if rate else math.nan,
                    rate_window=f"{rate.t_start_s:.3g}-{rate.t_end_s:.3g} s" if rate else "",
                    rate_points=rate.points if rate else math.nan,
-                   rate_column=rate.column if rate else metrics.mass_column(ts))
-        halves = metrics.discharge_rate_halves(ts) if rate else None
+                   rate_column=col)
+        halves = metrics.discharge_rate_halves(ts, col) if rate else None
         row.update(rate_first_half=halves.first_kg_s / depth if halves else math.nan,
                    rate_second_half=halves.second_kg_s / depth if halves else math.nan,
                    rate_drift=halves.drift if halves else math.nan)
         if "discharge" in scene.measure or "time_to_empty" in scene.measure:
-            row["drained_fraction"] = metrics.drained_fraction(ts)
-            row["time_to_empty_s"] = metrics.time_to_empty_s(ts)
+            row["drained_fraction"] = metrics.drained_fraction(ts, col)
+            row["time_to_empty_s"] = metrics.time_to_empty_s(ts, column=col)
+            if col != metrics.mass_column(ts):      # the hopper's share, as a second column
+                row["drained_fraction_hopper"] = metrics.drained_fraction(ts)
             row["time_to_empty_comparable"] = not fill_factor < 1.0   # NaN: never reduced
         if "bed_height" in scene.measure:
             bed = metrics.bed_height_over_cycles(ts, f if (f and a) else None)

@@ -33,17 +33,28 @@ class Rate:
                 f"{self.points} points)")
 
 
-def mass_column(ts: pd.DataFrame) -> str:
-    if "mass_in_hopper_kg" in ts and ts.mass_in_hopper_kg.notna().any():
+def mass_column(ts: pd.DataFrame, whole_domain: bool = False) -> str:
+    """The mass a discharge is measured on: above the orifice where the run records it
+    (free of the time the jet takes to cross the receiving region), else, or when
+    `whole_domain` (Eq 24, the wavy duct's measure), the whole domain's."""
+    if not whole_domain and "mass_in_hopper_kg" in ts and ts.mass_in_hopper_kg.notna().any():
         return "mass_in_hopper_kg"
     return "mass_in_domain_kg"
 
 
-def discharge_rate(ts: pd.DataFrame) -> Rate | None:
+def whole_domain(scene) -> bool:
+    """Whether the scene's discharge is measured over the whole domain (Eq 24): the wavy
+    duct, whose duct holds powder of its own below the hopper (a packed 1 x 1 x 7.5 mm
+    duct, 0.04 g, is 1.9% of the 2 g fill, above Eq 40's 1%)."""
+    return scene.geometry.kind == "wavy_duct"
+
+
+def discharge_rate(ts: pd.DataFrame, column: str | None = None) -> Rate | None:
     """Eq 39, the pseudo-steady mass flow: the slope of a straight-line fit of the mass
     over the draining period less its first third (start-up) and below 10% of m0 (final
-    transient). None when the run never drained 1% of its mass."""
-    col = mass_column(ts)
+    transient). None when the run never drained 1% of its mass. `column`: the mass
+    measured (default mass_column)."""
+    col = column or mass_column(ts)
     data = ts[["t_s", col]].dropna()
     m0 = float(data[col].iloc[0])
     draining = data[data[col] < (1 - ONSET_DROP) * m0]
@@ -74,10 +85,10 @@ class RateDrift:
         return self.second_kg_s / self.first_kg_s - 1.0 if self.first_kg_s else math.nan
 
 
-def discharge_rate_halves(ts: pd.DataFrame) -> RateDrift | None:
+def discharge_rate_halves(ts: pd.DataFrame, column: str | None = None) -> RateDrift | None:
     """The Eq 39 window of `discharge_rate` cut in two at its middle time, each half fitted
     like the whole; None where a half has fewer than 3 samples."""
-    rate = discharge_rate(ts)
+    rate = discharge_rate(ts, column)
     if rate is None:
         return None
     col = rate.column
@@ -91,10 +102,10 @@ def discharge_rate_halves(ts: pd.DataFrame) -> RateDrift | None:
     return RateDrift(float(first), float(second))
 
 
-def time_to_empty_s(ts: pd.DataFrame, fraction: float = 0.01) -> float:
+def time_to_empty_s(ts: pd.DataFrame, fraction: float = 0.01, column: str | None = None) -> float:
     """Eq 40: the time the mass falls to 1% of its initial value, by linear interpolation
     between the two samples around it; NaN if it never does in the run."""
-    col = mass_column(ts)
+    col = column or mass_column(ts)
     data = ts[["t_s", col]].dropna()
     m = data[col].to_numpy()
     t = data.t_s.to_numpy()
@@ -111,10 +122,10 @@ def time_to_empty_s(ts: pd.DataFrame, fraction: float = 0.01) -> float:
 # Further measures: drained share, bed height over whole cycles, mass balance,
 # and the Eq 41 fit of mass flow against frequency. Same rule as above: timeseries only.
 
-def drained_fraction(ts: pd.DataFrame) -> float:
+def drained_fraction(ts: pd.DataFrame, column: str | None = None) -> float:
     """Share of the initial mass that has left the measured region (`mass_column`) by the
     end of the run: 1 - m_end / m0. Exists at every level, even when Eq 39 does not yet."""
-    col = mass_column(ts)
+    col = column or mass_column(ts)
     data = ts[col].dropna()
     if data.empty or data.iloc[0] <= 0:
         return math.nan

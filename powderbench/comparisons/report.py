@@ -52,7 +52,7 @@ def mass_figure(scene_name: str, rows: pd.DataFrame, st: Stamp, out: Path) -> Pa
         ts = _series(r.directory) if r.status == STATUS_OK else None
         if ts is None:
             continue
-        col = metrics.mass_column(ts)
+        col = metrics.mass_column(ts, metrics.whole_domain(scene))
         d = ts[["t_s", col]].dropna()
         depth = _f(r.get("depth_m")) if plane else 1.0
         drained = (d[col].iloc[0] - d[col]) / depth * scale
@@ -428,7 +428,9 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
         "Rate (Eq 39): slope of a straight-line fit of the mass above the orifice (continuum: "
         "mass_in_hopper_kg; DEM: mass_in_domain_kg) over the draining period less its first third "
         "and below 10% of m0, ± the slope's standard error; '–' where less than 1% has drained. "
-        "Plane scenes per metre of depth (DEM: its periodic slab).",
+        "Plane scenes per metre of depth (DEM: its periodic slab). The wavy duct: the mass in the "
+        "whole domain (Eq 24) in both engines, the duct's own powder included "
+        "(drained_fraction_hopper in the CSV: the hopper's alone).",
         "Time to empty (Eq 40): when the mass falls to 1% of m0, linearly interpolated; '> T s' when "
         "not reached in the run. A DEM run with a reduced fill is not compared on it.",
         "Bed height: the time-weighted mean over the last whole vibration cycles (first cycle "
