@@ -1,4 +1,4 @@
-"""The powderbench command line: `powderbench validate|explain|run|compare|report|archive|stress|sweep|tradeoff|closures|orifice|bench-overhead|bench-closure|calibrate-c0|dem-check|doctor ...`."""
+"""The powderbench command line: `powderbench validate|explain|run|compare|report|archive|stress|sweep|tradeoff|closures|orifice|duct-study|bench-overhead|bench-closure|calibrate-c0|dem-check|doctor ...`."""
 from __future__ import annotations
 
 import argparse
@@ -380,6 +380,16 @@ def cmd_closures(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def cmd_duct_study(args: argparse.Namespace) -> int:
+    """The duct study (studies/duct.toml): run what is missing in study order, then write
+    reports/duct.{html,md} from what exists."""
+    from .duct import report, study
+    plan = study.load_study()
+    failed = study.run_missing(plan, args.sweep or None, args.engine or None) if args.run else 0
+    report.write_report(plan)
+    return 1 if failed else 0
+
+
 def cmd_orifice(args: argparse.Namespace) -> int:
     """The orifice study (studies/orifice.toml): run what is missing, print the fit."""
     from .reporting import markdown_table
@@ -526,6 +536,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--run", action="store_true", help="run the missing openings first")
     p.add_argument("--jobs", type=int, default=1, help="runs at a time (default 1)")
     p.set_defaults(func=cmd_orifice)
+    p = sub.add_parser("duct-study", help="the paper's section 4 findings over whole drains of the "
+                                           "wavy duct (studies/duct.toml): reports/duct.html; --run "
+                                           "runs what is missing, sweep by sweep")
+    p.add_argument("--run", action="store_true", help="run the missing cases first, in study order")
+    p.add_argument("--sweep", type=int, action="append", default=[], metavar="N",
+                   help="only sweep N (1-5, repeatable)")
+    p.add_argument("--engine", action="append", default=[], choices=list(engines.models()),
+                   help="only this engine (repeatable)")
+    p.set_defaults(func=cmd_duct_study)
     p = sub.add_parser("doctor", help="report what is installed and how to fix what is missing")
     p.set_defaults(func=cmd_doctor)
     return parser

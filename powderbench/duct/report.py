@@ -1,0 +1,140 @@
+"""reports/duct.{html,md}: the findings table (finding | paper | continuum | DEM |
+reproduced?), every case's measures, the share of the fill left against time over the
+whole drain per sweep, pictures of where the powder is at the end (where the runs' fields
+are in results/), and the study's cost beside the paper's."""
+from __future__ import annotations
+
+import html
+import math
+from pathlib import Path
+
+import pandas as pd
+
+from .. import engines
+from ..comparisons.collect import stamp
+from ..paths import REPORTS, RESULTS, shown
+from ..reporting import (footer, html_gallery, html_page_start, html_table, markdown_table,
+                         pyplot)
+from . import findings as fnd
+from .study import LEVEL, Study, load_study
+
+#: the paper's CPU time per run on 12 Xeon cores at 2.0 GHz (targets.md): 2 h 14 min at
+#: the 2 mm separation these drains use, 21 h 44 min at 0.5 mm
+PAPER_CORE_HOURS_2MM = 12 * (2 + 14 / 60)
+PAPER_CORE_HOURS_05MM = 12 * (21 + 44 / 60)
+
+
+def _verdict(value) -> str:
+    return {True: "yes", False: "no", None: "not yet"}[value]
+
+
+def findings_table(found: list[fnd.Finding]) -> pd.DataFrame:
+    rows = []
+    for f in found:
+        cont, dem = f.by_engine.get("continuum", ("", None)), f.by_engine.get("dem", ("", None))
+        rows.append({"finding": f.number, "paper": f.paper, "continuum": cont[0], "DEM": dem[0],
+                     "reproduced? (continuum / DEM)": f"{_verdict(cont[1])} / {_verdict(dem[1])}"})
+    return pd.DataFrame(rows)
+
+
+def cases_table(measured: list[fnd.Measured]) -> pd.DataFrame:
+    def num(x, fmt):
+        return format(x, fmt) if isinstance(x, float) and math.isfinite(x) else "–"
+    return pd.DataFrame([{
+        "sweep": m.case.sweep, "case": m.case.name, "engine": m.case.engine, "status": m.status,
+        "fill (g)": num(1e3 * m.m0_kg, ".3g"), "Eq 39 rate (g/s)": num(1e3 * m.rate_kg_s, ".3g"),
+        "time to empty (s)": fnd._t(m) if m.ok else "–",
+        "left at end": num(100 * m.left_share, ".2g") + ("%" if math.isfinite(m.left_share) else ""),
+        "last 9% / pseudo-steady": num(m.last_stage_ratio, ".2g"),
+        "simulated (s)": num(m.simulated_s, ".3g"), "CPU (min)": num(m.cpu_s / 60, ".1f"),
+        "source": m.origin} for m in measured])
+
+
+def drain_figure(measured: list[fnd.Measured], sweep: str, st, out: Path) -> Path | None:
+    runs = [m for m in measured if m.case.sweep == sweep and m.ok]
+    if not runs:
+        return None
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7.2, 4.6))
+    for m in runs:
+        ts = m.ts
+        style = "-" if m.case.engine == "continuum" else "--"
+        ax.plot(ts.t_s, ts.mass_in_domain_kg / m.m0_kg, style, label=f"{m.case.name} ({m.case.engine})")
+    ax.axhline(0.01, color="k", lw=0.8, ls=":", label="1% of the fill (Eq 40)")
+    ax.set_yscale("log")
+    ax.set_ylim(3e-3, 1.2)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("mass in the domain / fill (Eq 24)")
+    ax.set_title(f"duct study: {sweep}")
+    ax.legend(fontsize=7, loc="lower left")
+    footer(fig, str(st))
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def write_report(study: Study | None = None, root: Path = RESULTS, out: Path = REPORTS) -> list[Path]:
+    study = study or load_study()
+    st = stamp(LEVEL)
+    measured = fnd.measure_all(study)
+    found = fnd.findings(measured)
+    figs_dir = out / "figures" / "duct"
+    figs_dir.mkdir(parents=True, exist_ok=True)
+    for old in figs_dir.glob("*.png"):
+        old.unlink()
+    figures = []
+    for i, sweep in enumerate(study.sweeps, start=1):
+        p = drain_figure(measured, sweep.name, st, figs_dir / f"drain_{i}.png")
+        if p:
+            figures.append((f"sweep {i}: {sweep.name}", p))
+    for m in measured:      # where the powder is at the end of the first sweep's drains
+        if m.ok and m.case.sweep == study.sweeps[0].name:
+            _, variant = m.case.scene_and_variant
+            engine = engines.get(m.case.engine)
+            title = f"{m.case.name} ({engine.label})"
+            p = engine.picture(root / study.scene / m.case.engine / LEVEL / (variant or ""),
+                               m.case.scene_and_variant[0], title,
+                               figs_dir / f"picture_{m.case.engine}_{len(figures)}.png")
+            if p:
+                figures.append((title, p))
+    done = [m for m in measured if m.ok]
+    cpu_h = sum(m.cpu_s for m in done) / 3600
+    drains = [m for m in done if m.case.sweep == study.sweeps[0].name or "stop" in " ".join(m.case.sets)]
+    cost = (f"{len(done)} of {len(measured)} cases complete, {cpu_h:.2f} CPU-hours on this "
+            f"machine (2 cores); the paper: {PAPER_CORE_HOURS_2MM:.0f} core-hours per run at 2 mm "
+            f"({PAPER_CORE_HOURS_2MM * len(drains):.0f} for these {len(drains)} drains) and "
+            f"{PAPER_CORE_HOURS_05MM:.0f} at 0.5 mm, on 12 Xeon cores at 2.0 GHz")
+    table, case_rows = findings_table(found), cases_table(measured)
+    method = [
+        "Every measure is over the whole domain (Eq 24): the Eq 39 rate, the Eq 40 time to empty "
+        "(1% of the fill), the share left at the end. Every drain ends at 1% of the fill "
+        "(levels.standard.stop_at_mass_fraction) or at its simulated time.",
+        f"Last stage: the time from 10% to 1% of the fill over 0.09 m0 / rate; above {fnd.SLOWED:g} "
+        "the last stage is slowed (finding 1). A rate or time changes beyond "
+        f"{100 * fnd.CHANGE:g}%; a plateau is d ln m / d ln f < {fnd.PLATEAU_SLOPE:g} at the "
+        f"highest frequency; no flow is a rate under {100 * fnd.NO_FLOW:g}% of the widest gap's.",
+        "Cases: studies/duct.toml; runs: `powderbench duct-study --run` (reused, resumed, archived "
+        "as each finishes).",
+    ]
+    md = ["# powderbench duct study", "", f"_{st}_", "", cost + ".", "", "## Findings", "",
+          markdown_table(table), "", "## Cases", "", markdown_table(case_rows), "", "## Figures", ""]
+    for title, p in figures:
+        md += [f"### {title}", "", f"![{title}](figures/duct/{p.name})", ""]
+    md += ["## How the numbers are made", ""] + [f"- {m}" for m in method] + [
+        "", "Regenerate: `powderbench duct-study`."]
+    md_path = out / "duct.md"
+    md_path.write_text("\n".join(md) + "\n")
+    h = html_page_start("powderbench duct study", "powderbench duct study", str(st), cost)
+    h.append("<h2>Findings</h2>")
+    h.append(html_table(table, "the paper's section 4 findings against the whole-drain runs"))
+    h.append(html_gallery(figures))
+    h.append("<h2>Cases</h2>")
+    h.append(html_table(case_rows, str(st)))
+    h.append("<h2>How the numbers are made</h2><ul>" + "".join(f"<li>{html.escape(m)}</li>" for m in method)
+             + "</ul></body></html>")
+    html_path = out / "duct.html"
+    html_path.write_text("\n".join(h) + "\n")
+    print(markdown_table(table))
+    print(cost)
+    print(f"wrote {shown(html_path)}, {shown(md_path)}")
+    return [html_path, md_path]

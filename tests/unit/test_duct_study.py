@@ -1,0 +1,94 @@
+"""The duct study's plan (studies/duct.toml) and its measures, on runs written here with a
+known answer (the solver runs of the study are long: `powderbench duct-study --run`).
+
+- every case is a valid scene; a set equal to the shipped value is dropped, so the same
+  drain asked by two sweeps is one run;
+- the last-stage measure of a drain that empties at a constant rate W and then leaves its
+  last 9% at W/3 is 3 (within the 1% the sampling allows), and finding 1 calls it slowed;
+- finding 7 finds the separation below which the rate is under 1% of the widest gap's.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from powderbench import engines
+from powderbench.duct import findings, study
+from powderbench.runs import RunRecord, run_dir, write_timeseries
+from powderbench.runs.record import results_under
+from powderbench.scenes import scene_hash
+
+
+def test_every_case_is_a_valid_scene_and_shared_cases_are_one_run():
+    plan = study.load_study()
+    cases = study.cases(plan)
+    for case in cases:
+        scene, _ = case.scene_and_variant          # raises SceneError when invalid
+        assert scene.levels["standard"].stop_at_mass_fraction == 0.01
+    by_name = {(c.sweep.split()[0], c.name, c.engine): c for c in cases}
+    shipped = by_name[("vibration", "vibrated, precessed", "continuum")]
+    again = by_name[("precession", "10 deg, 0.1 rad/s", "continuum")]
+    assert shipped.sets == again.sets
+    assert not any("precession_half_angle_deg=10" in s for s in shipped.sets)
+    assert len({(c.engine, c.sets) for c in cases}) < len(cases)
+
+
+def _write_run(case, t, mass_kg):
+    scene, variant = case.scene_and_variant
+    out = run_dir(scene.name, case.engine, "standard", variant)
+    write_timeseries(out, pd.DataFrame({"t_s": t, "mass_in_domain_kg": mass_kg,
+                                        "mass_out_kg": mass_kg[0] - mass_kg}))
+    rec = RunRecord(scene=scene.name, scene_hash=scene_hash(scene), engine=case.engine,
+                    engine_version="test", level="standard",
+                    code_hash=engines.get(case.engine).code_hash(), variant=variant,
+                    status="complete", simulated_s=float(t[-1]), cpu_s=1.0)
+    rec.write(out)
+
+
+def _drain(m0, rate, tail_rate, t_end, n=4000):
+    """Mass against time: constant `rate` down to 10% of m0, then `tail_rate`."""
+    t = np.linspace(0.0, t_end, n)
+    t10 = 0.9 * m0 / rate
+    m = np.where(t <= t10, m0 - rate * t, 0.1 * m0 - tail_rate * (t - t10))
+    return t, np.maximum(m, 1e-9 * m0)
+
+
+def test_a_slowed_last_stage_is_measured_and_found(tmp_path):
+    plan = study.load_study()
+    still = [c for c in study.cases(plan, sweeps=[1], engines=["continuum"]) if "still" in c.name]
+    m0, rate = 2e-3, 1e-3
+    with results_under(tmp_path):
+        for case in still:
+            _write_run(case, *_drain(m0, rate, rate / 3, 4.5))
+        measured = [findings.measure(c) for c in study.cases(plan, sweeps=[1], engines=["continuum"])]
+    got = {m.case.name: m for m in measured}
+    m = got["vibrated, still"]
+    assert m.ok, m.status
+    assert math.isclose(m.rate_kg_s, rate, rel_tol=1e-3)
+    assert math.isclose(m.last_stage_ratio, 3.0, rel_tol=0.01)
+    # the tail reaches 1% at t10 + 0.09 m0 / (rate / 3)
+    assert math.isclose(m.time_to_empty_s, 0.9 * m0 / rate + 0.27 * m0 / rate, rel_tol=1e-3)
+    text, reproduced = findings.finding_1(measured, "continuum")
+    assert reproduced is True, text
+
+
+@pytest.mark.parametrize("no_flow_below_mm,expected", [(0.75, True), (None, False)])
+def test_no_flow_separation(tmp_path, no_flow_below_mm, expected):
+    plan = study.load_study()
+    gaps = study.cases(plan, sweeps=[4], engines=["continuum"])
+    with results_under(tmp_path):
+        for case in gaps:
+            gap_mm = 1e3 * case.scene_and_variant[0].geometry.duct_gap_m
+            rate = 1e-3 * gap_mm ** 1.5
+            if no_flow_below_mm is not None and gap_mm <= no_flow_below_mm:
+                rate = 0.0
+            t = np.linspace(0.0, 1.0, 200)
+            _write_run(case, t, 2e-3 - rate * t * 0.5)
+        measured = [findings.measure(c) for c in gaps]
+    text, reproduced = findings.finding_7(measured, "continuum")
+    assert reproduced is expected, text
+    if expected:
+        assert "no flow at 0.75 mm and below" in text
