@@ -266,6 +266,8 @@ def cmd_stress(args: argparse.Namespace) -> int:
     """The stability matrix: every case against its written expectation; exit
     1 if any case misses it."""
     from .stress import matrix, runner, table
+    if args.edges:
+        return _stress_edges(args)
     try:
         cases = matrix.select(args.case, fast=args.fast)
     except KeyError as err:
@@ -296,6 +298,22 @@ def cmd_stress(args: argparse.Namespace) -> int:
           + (f"; missed: {', '.join(missed)}" if missed else "")
           + "\nwrote reports/stability.md, reports/stability.csv")
     return 1 if missed else 0
+
+
+def _stress_edges(args: argparse.Namespace) -> int:
+    """`stress --edges`: every scene's bounded inputs at their accepted extremes, run at
+    smoke in both engines (stress/edges.py), into results/stress-edges/ and
+    reports/stability-edges.{md,csv}; exit 1 if an accepted input fails at run time."""
+    from .stress import edges, runner, table
+    cases = edges.edge_cases(args.scene or None)
+    root = runner.STRESS_ROOT.parent / "stress-edges"
+    observed = runner.run_matrix(cases, force=args.force, root=root)
+    table.write(observed, name="stability-edges", title="Edges of the accepted input space")
+    failed = [o.case for o in observed if not o.passes]
+    print(f"\n{len(observed) - len(failed)} of {len(observed)} edges hold"
+          + (f"; failing at run time: {', '.join(failed)}" if failed else "")
+          + "\nwrote reports/stability-edges.md, reports/stability-edges.csv")
+    return 1 if failed else 0
 
 
 def cmd_bench_closure(args: argparse.Namespace) -> int:
@@ -483,6 +501,11 @@ def build_parser() -> argparse.ArgumentParser:
                                        "engines, each against its written expectation; "
                                        "reports/stability.{md,csv}")
     p.add_argument("--fast", action="store_true", help="only the fast cases (those make test runs)")
+    p.add_argument("--edges", action="store_true",
+                   help="instead of the matrix: every scene's bounded inputs at the farthest values "
+                        "validation accepts, at smoke in both engines (reports/stability-edges.*)")
+    p.add_argument("--scene", action="append", default=[],
+                   help="--edges: only this scene (repeatable)")
     p.add_argument("--case", action="append", default=[], metavar="ID",
                    help="run only this case (repeatable)")
     p.add_argument("--force", action="store_true", help="rerun even recorded cases")

@@ -6,13 +6,12 @@ last sweeps run."""
 from __future__ import annotations
 
 import math
-import subprocess
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..paths import REPO
-from ..runs import archive, run_dir
+from ..runs import archive, run_dir, supervise
 from ..scenes import Scene, load_scene, scene_hash
 from ..scenes.overrides import apply_overrides, get_field, parse_value
 from ..tradeoff import study_runs
@@ -125,8 +124,8 @@ def run_missing(study: Study, sweeps: list[int] | None = None, engines: list[str
     for i, case in enumerate(todo, start=1):
         print(f"[duct study {i}/{len(todo)}] {case.sweep}: {case.name} ({case.engine})", flush=True)
         cmd = study_runs.run_command(case.scene_name, case.engine, list(case.sets))
-        proc = subprocess.run(cmd, cwd=REPO)
-        if proc.returncode != 0:
+        code, _ = supervise.run_child(cmd, REPO)
+        if code != 0:
             failed += 1
             continue
         _, variant = case.scene_and_variant

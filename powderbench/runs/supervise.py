@@ -99,6 +99,28 @@ def stop_group(proc: subprocess.Popen, grace_s: float = STOP_GRACE_S) -> None:
         proc.wait()
 
 
+def _die_with_parent() -> None:
+    """In the child before exec: SIGTERM when the process that started it dies, even by
+    SIGKILL (Linux prctl PR_SET_PDEATHSIG), so that no solver outlives its supervisor.
+    The signal goes with the thread that forked; run() blocks in that thread until the
+    solver ends."""
+    if _PRCTL is not None:
+        _PRCTL(_PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+def _libc_prctl():
+    try:
+        import ctypes
+        return ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
+        return None
+
+
+_PR_SET_PDEATHSIG = 1
+#: resolved once, here: the child between fork and exec only calls it
+_PRCTL = _libc_prctl() if sys.platform.startswith("linux") else None
+
+
 def run(cmd: list[str], cwd: Path, log_path: Path, *, append: bool = False,
         on_tick: Callable[[], object] | None = None, tick_s: float = 0.5,
         watchdog_s: float | None = None) -> Outcome:
@@ -112,7 +134,8 @@ def run(cmd: list[str], cwd: Path, log_path: Path, *, append: bool = False,
     peak, stalled = 0.0, False
     with open(log_path, "a" if append else "w") as log:
         proc = subprocess.Popen(cmd, cwd=cwd, stdout=log, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL, start_new_session=True)
+                                stdin=subprocess.DEVNULL, start_new_session=True,
+                                preexec_fn=_die_with_parent)
         marker, changed = object(), time.monotonic()
         try:
             while proc.poll() is None:
@@ -139,6 +162,49 @@ def _size(path: Path) -> int:
         return path.stat().st_size
     except OSError:
         return 0
+
+
+#: powderbench commands started by run_child and not yet ended
+_CHILDREN: set = set()
+
+
+def run_child(cmd: list[str], cwd: Path, capture: bool = False,
+              grace_s: float = 60.0) -> tuple[int, str]:
+    """A powderbench command run by another (a study running its cases): (exit code, its
+    output when `capture`). It shares the caller's process group, so Ctrl-C reaches it
+    as it reaches the caller; when the caller is interrupted otherwise (SIGTERM) the
+    child is asked to stop (SIGTERM, which a run records as "interrupted") and given
+    `grace_s` before SIGKILL (subprocess.run would SIGKILL it at once, orphaning its
+    solver's record)."""
+    proc = subprocess.Popen(cmd, cwd=cwd, text=True,
+                            stdout=subprocess.PIPE if capture else None,
+                            stderr=subprocess.STDOUT if capture else None)
+    _CHILDREN.add(proc)
+    try:
+        out, _ = proc.communicate()
+    except BaseException:
+        _stop_child(proc, grace_s)
+        raise
+    finally:
+        _CHILDREN.discard(proc)
+    return proc.returncode, out or ""
+
+
+def stop_children(grace_s: float = 60.0) -> None:
+    """Stop every child run_child started in any thread (a caller's worker threads see no
+    KeyboardInterrupt: the main thread calls this)."""
+    for proc in list(_CHILDREN):
+        _stop_child(proc, grace_s)
+
+
+def _stop_child(proc: subprocess.Popen, grace_s: float) -> None:
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=grace_s)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
 
 
 # ------------------------------------------------------------------- the directory

@@ -5,6 +5,8 @@ problem of a scene in one go.
 """
 from __future__ import annotations
 
+import math
+
 from .errors import Problem
 from .schema import Scene
 
@@ -61,10 +63,59 @@ def size_problems(scene: Scene) -> list[Problem]:
     return out
 
 
+#: the largest dimensionless vibration acceleration Gamma = A (2 pi f)^2 / g accepted: the
+#: stability matrix's 10 kHz case runs at 400; a bed far beyond is a gas the models here
+#: were not built for, and its time steps shrink with 1/f
+GAMMA_MAX = 1000.0
+#: a vibration's amplitude at most this share of the geometry's height
+AMPLITUDE_SHARE = 0.25
+#: vibration cycles a level may ask for: the continuum takes 48 steps a cycle, so at most
+#: 4.8 million steps
+MAX_CYCLES_PER_LEVEL = 1e5
+
+
+def geometry_height_m(geometry) -> float:
+    """The geometry's overall height (m), whatever its kind."""
+    if hasattr(geometry, "total_height_m"):
+        return geometry.total_height_m
+    if hasattr(geometry, "wavelengths"):      # the wavy duct: hopper, duct and outlet box
+        return geometry.hopper_height_m + geometry.wavelengths * geometry.wavelength_m + \
+            geometry.outlet_height_m
+    return geometry.height_m
+
+
+def _vibration_size_problems(scene: Scene, i: int, v) -> list[Problem]:
+    where, out = f"operations.vibration.{i}", []
+    if not (v.frequency_Hz > 0 and v.amplitude_m > 0):
+        return out
+    g = math.sqrt(sum(c * c for c in scene.operations.gravity_m_s2)) or 9.81
+    omega = 2 * math.pi * v.frequency_Hz
+    gamma = v.amplitude_m * omega ** 2 / g
+    if gamma > GAMMA_MAX:
+        out.append(Problem(f"{where}.amplitude_m", v.amplitude_m,
+                           f"Gamma = A (2 pi f)^2 / g = {gamma:.4g} at {v.frequency_Hz:g} Hz; allowed "
+                           f"Gamma <= {GAMMA_MAX:g}, i.e. amplitude <= {GAMMA_MAX * g / omega ** 2:.4g} m "
+                           "at this frequency; unit m"))
+    height = geometry_height_m(scene.geometry)
+    if v.amplitude_m > AMPLITUDE_SHARE * height:
+        out.append(Problem(f"{where}.amplitude_m", v.amplitude_m,
+                           f"larger than {AMPLITUDE_SHARE:g} of the geometry's height "
+                           f"({height:.4g} m); allowed <= {AMPLITUDE_SHARE * height:.4g} m; unit m"))
+    for name, level in scene.levels.items():
+        cycles = level.simulated_time_s * v.frequency_Hz
+        if cycles > MAX_CYCLES_PER_LEVEL:
+            out.append(Problem(f"levels.{name}.simulated_time_s", level.simulated_time_s,
+                               f"{cycles:.4g} cycles of the {v.frequency_Hz:g} Hz vibration; allowed "
+                               f"<= {MAX_CYCLES_PER_LEVEL:g} cycles, i.e. <= "
+                               f"{MAX_CYCLES_PER_LEVEL / v.frequency_Hz:.4g} s at this frequency; unit s"))
+    return out
+
+
 def operation_problems(scene: Scene) -> list[Problem]:
     out = []
     walls = scene.geometry.walls
     for i, v in enumerate(scene.operations.vibration):
+        out += _vibration_size_problems(scene, i, v)
         where = f"operations.vibration.{i}"
         if v.wall not in walls:
             out.append(Problem(f"{where}.wall", v.wall,
@@ -95,6 +146,12 @@ def fill_problems(scene: Scene) -> list[Problem]:
     if (f.mass_kg is None) == (f.height_m is None):
         return [Problem("fill", {"mass_kg": f.mass_kg, "height_m": f.height_m},
                         "give exactly one of fill.mass_kg (kg, > 0) and fill.height_m (m, > 0)")]
+    if f.height_m is not None:
+        height = geometry_height_m(scene.geometry)
+        if f.height_m > height:
+            return [Problem("fill.height_m", f.height_m,
+                            f"does not fit: the geometry is {height:.4g} m high; allowed "
+                            f"(0, {height:.4g}] m")]
     if f.mass_kg is not None:
         capacity = (scene.geometry.fill_capacity_m3() * f.solids_fraction *
                     scene.powder.solid_density_kg_m3)

@@ -13,7 +13,10 @@ as `powderbench run --set`, so a case can be rerun by hand), optional engine kno
 - "rests":     completes within bounds, and the settled bed's largest particle speed at
                the end (stress/rest.py) is below `speed_limit_m_s`;
 - "not applicable": the engine has no valid model of the case, and says so with a reason
-               containing `fragment` (nothing runs, and it is neither refused nor failed).
+               containing `fragment` (nothing runs, and it is neither refused nor failed);
+- "holds":     an accepted input's contract (stress/edges.py): it completes within
+               bounds, or is refused or not applicable before any compute; never a run
+               that fails.
 
 A case may carry `known`: a miss of the model that is measured and explained elsewhere
 (the README, the models document); it is shown as a known miss and
@@ -32,7 +35,7 @@ from dataclasses import asdict, dataclass, field
 
 from .reach import Reach
 
-OUTCOMES = ("completes", "warns", "refused", "stops", "rests", "not applicable")
+OUTCOMES = ("completes", "warns", "refused", "stops", "rests", "not applicable", "holds")
 
 #: Inconel 625 in the scenes: rho_s = 8501.2 kg/m3 against air at 1.2 kg/m3
 _INCONEL_DIFFERENCE = 8501.2 - 1.2
@@ -51,10 +54,12 @@ class Expect:
         if self.outcome == "rests":
             if not (self.speed_limit_m_s and self.speed_limit_m_s > 0):
                 raise ValueError("expected outcome 'rests' needs a speed limit in m/s (> 0)")
-        elif self.outcome != "completes" and not self.fragment:
+        elif self.outcome not in ("completes", "holds") and not self.fragment:
             raise ValueError(f"expected outcome {self.outcome!r} needs a message fragment")
 
     def text(self) -> str:
+        if self.outcome == "holds":
+            return "holds (completes within bounds, or refused before compute)"
         if self.outcome == "rests":
             return f"rests (bed speed < {1e3 * self.speed_limit_m_s:.3g} mm/s)"
         return self.outcome + (f' "{self.fragment}"' if self.fragment else "")

@@ -84,6 +84,10 @@ def matches(expect, observed: str, message: str, warnings: list[str],
             bed_speed_m_s: float | None = None) -> tuple[bool, str]:
     """Does what happened meet the written expectation? (met, why)."""
     frag = expect.fragment.lower()
+    if expect.outcome == "holds":
+        if observed in ("completes", "refused", engines.NOT_APPLICABLE):
+            return True, f"holds: {observed}"
+        return False, f"an accepted input {observed} at run time: validation should refuse it"
     want = {"completes": "completes", "warns": "completes", "refused": "refused",
             "stops": "stops", "rests": "completes",
             engines.NOT_APPLICABLE: engines.NOT_APPLICABLE}[expect.outcome]

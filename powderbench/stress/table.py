@@ -66,22 +66,23 @@ def collect(root: Path = STRESS_ROOT) -> list[Observed]:
     return sorted(found, key=lambda o: (order.get(o.case, len(order)), o.case))
 
 
-def write(observations: list[Observed] | None = None, out: Path = REPORTS) -> pd.DataFrame:
-    """Write reports/stability.md and stability.csv (full messages in the CSV); return
-    the table."""
+def write(observations: list[Observed] | None = None, out: Path = REPORTS,
+          name: str = "stability", title: str = "Stability matrix") -> pd.DataFrame:
+    """Write reports/<name>.md and <name>.csv (full messages in the CSV); return the
+    table."""
     observations = collect() if observations is None else observations
     full = frame(observations)
     out.mkdir(parents=True, exist_ok=True)
-    full.to_csv(out / "stability.csv", index=False)
+    full.to_csv(out / f"{name}.csv", index=False)
     short = frame(observations, MESSAGE_CHARS)
     met = sum(o.verdict == "met" for o in observations)
     known = sum(o.verdict == "known miss" for o in observations)
-    text = ["# Stability matrix", "",
+    text = [f"# {title}", "",
             f"{met} of {len(observations)} cases meet their written expectation"
             + (f", {known} are known misses of the model (explained in their note)" if known else "")
             + ". Bounds: "
             "0 <= alpha <= alphaMax + 0.01, Theta >= 0, no NaN/Inf, mass balance < 1e-3 "
             "(continuum); exact particle count balance (DEM). Written by `powderbench stress`; "
-            "full messages in stability.csv.", "", markdown_table(short), ""]
-    (out / "stability.md").write_text("\n".join(text))
+            f"full messages in {name}.csv.", "", markdown_table(short), ""]
+    (out / f"{name}.md").write_text("\n".join(text))
     return full

@@ -4,7 +4,6 @@ depth for a plane scene. Shared by the closure and orifice studies."""
 from __future__ import annotations
 
 import math
-import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -13,7 +12,7 @@ from .. import engines
 from ..comparisons import metrics
 from ..comparisons.collect import read_run
 from ..paths import REPO
-from ..runs import archive
+from ..runs import archive, supervise
 from ..scenes import load_scene
 
 BASE_LEVEL = "standard"
@@ -79,15 +78,18 @@ def run_commands(commands: list[list[str]], jobs: int = 1) -> int:
     """Run the commands, `jobs` at a time, printing each one's last line; returns how
     many failed."""
     def run(cmd):
-        proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True)
-        # a refusal or error is on stderr: the line that says why
-        text = proc.stderr if proc.returncode and proc.stderr.strip() else proc.stdout
-        last = [line for line in text.splitlines() if line.strip()][-1:] or [proc.stderr[-300:]]
+        code, text = supervise.run_child(cmd, REPO, capture=True)
+        # the last line says what happened (a refusal or error: why)
+        last = [line for line in text.splitlines() if line.strip()][-1:] or [text[-300:]]
         print(last[0], flush=True)
-        return proc.returncode
+        return code
 
     with ThreadPoolExecutor(max(1, jobs)) as pool:
-        return sum(rc != 0 for rc in pool.map(run, commands))
+        try:
+            return sum(rc != 0 for rc in pool.map(run, commands))
+        except KeyboardInterrupt:
+            supervise.stop_children()      # the workers' children record "interrupted"
+            raise
 
 
 def rate_text(rate_kg_s: float) -> str:

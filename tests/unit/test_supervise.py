@@ -3,6 +3,7 @@ checked with real processes: a watchdog that stops a silent process group, the w
 tree stopped with an interrupted caller, memory summed over the tree, one holder per run
 directory."""
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -100,3 +101,44 @@ def test_durations():
     assert supervise.duration_text(3725) == "1h02m"
     assert supervise.eta_text(0.0, 1.0, 10.0) == "?"
     assert supervise.eta_text(0.5, 1.0, 10.0) == "0m10s"
+
+
+def test_a_solver_dies_with_a_killed_supervisor(tmp_path):
+    # the supervisor (a Python process running supervise.run) is SIGKILLed, so no handler
+    # of it runs: the solver, in a session of its own, still ends (PR_SET_PDEATHSIG)
+    pid_file = tmp_path / "solver.pid"
+    solver = f"import os, time; open({str(pid_file)!r}, 'w').write(str(os.getpid())); time.sleep(60)"
+    supervisor = subprocess.Popen(
+        [PY, "-c", "import sys; from pathlib import Path; from powderbench.runs import supervise\n"
+                   f"supervise.run([{PY!r}, '-c', {solver!r}], Path({str(tmp_path)!r}), "
+                   f"Path({str(tmp_path / 'log')!r}))"],
+        env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    for _ in range(100):
+        if pid_file.exists() and pid_file.read_text():
+            break
+        time.sleep(0.1)
+    solver_pid = int(pid_file.read_text())
+    assert _alive(solver_pid)
+    supervisor.kill()
+    supervisor.wait()
+    for _ in range(50):
+        if not _alive(solver_pid):
+            break
+        time.sleep(0.1)
+    assert not _alive(solver_pid)
+
+
+def test_an_interrupted_study_asks_its_child_to_stop(tmp_path):
+    # run_child's caller is interrupted: the child gets SIGTERM (its handler runs: a run
+    # records "interrupted"), not SIGKILL
+    marker = tmp_path / "stopped"
+    child = ("import signal, sys, time\n"
+             f"signal.signal(signal.SIGTERM, lambda *a: (open({str(marker)!r}, 'w').write('term'), sys.exit(0)))\n"
+             "print('ready', flush=True)\ntime.sleep(60)")
+    import threading
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        supervise.run_child([PY, "-c", child], tmp_path, grace_s=10)
+    timer.cancel()
+    assert marker.read_text() == "term"
