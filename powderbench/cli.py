@@ -1,4 +1,4 @@
-"""The powderbench command line: `powderbench validate|explain|run|compare|report|archive|stress|sweep|tradeoff|closures|orifice|duct-study|bench-overhead|bench-closure|calibrate-c0|dem-check|doctor ...`."""
+"""The powderbench command line: `powderbench validate|explain|run|compare|report|archive|stress|sweep|tradeoff|closures|orifice|duct-study|scaling|bench-overhead|bench-closure|calibrate-c0|dem-check|doctor ...`."""
 from __future__ import annotations
 
 import argparse
@@ -408,6 +408,17 @@ def cmd_duct_study(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def cmd_scaling(args: argparse.Namespace) -> int:
+    """Strong scaling: the run at each rank count (reused when made), then the table."""
+    from . import scaling
+    ranks = sorted(set([1] + (args.ranks or [2])))
+    if not args.report_only:
+        scaling.run_ranks(args.scene, args.engine, args.level, ranks)
+    print(scaling.text(scaling.table(args.scene, args.engine, args.level, ranks),
+                       args.scene, args.engine, args.level))
+    return 0
+
+
 def cmd_orifice(args: argparse.Namespace) -> int:
     """The orifice study (studies/orifice.toml): run what is missing, print the fit."""
     from .reporting import markdown_table
@@ -568,6 +579,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--engine", action="append", default=[], choices=list(engines.models()),
                    help="only this engine (repeatable)")
     p.set_defaults(func=cmd_duct_study)
+    p = sub.add_parser("scaling", help="strong scaling of one run: wall time, speed-up and "
+                                        "efficiency t1 / (N tN) at 1 and --ranks MPI ranks")
+    p.add_argument("scene")
+    p.add_argument("--engine", required=True, choices=list(engines.models()))
+    p.add_argument("--level", default="standard")
+    p.add_argument("--ranks", type=int, action="append", default=[], metavar="N",
+                   help="rank counts besides 1 (repeatable; default 2)")
+    p.add_argument("--report-only", action="store_true", help="only print what the runs measured")
+    p.set_defaults(func=cmd_scaling)
     p = sub.add_parser("doctor", help="report what is installed and how to fix what is missing")
     p.set_defaults(func=cmd_doctor)
     return parser

@@ -9,6 +9,7 @@ import os
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -74,10 +75,14 @@ def _task_state(env, job: str) -> str:
     return "?"
 
 
-def test_a_job_stopped_at_its_time_limit_resumes_on_resubmission(cluster, tmp_path):
-    """The time limit emulated as Slurm delivers it (--signal=B:TERM to the batch shell,
-    which is the run itself): the run records 'interrupted', never complete; resubmitting
-    the same compare resumes it (the same started_utc) and completes it."""
+@pytest.mark.parametrize("signal_name,recorded", [("TERM", "interrupted"), ("KILL", "running")])
+def test_a_stopped_job_resumes_on_resubmission(cluster, tmp_path, signal_name, recorded):
+    """A job stopped mid-run, as Slurm does it: the time limit (--signal=B:TERM to the
+    batch shell, which is the run itself: the run records 'interrupted') or a SIGKILL of
+    the whole job (nothing runs after it: run.json stays 'running', and the solver dies
+    with its supervisor). Never complete; resubmitting the same compare resumes it (the
+    same started_utc) and completes it with the uninterrupted run's metrics (within the
+    smoke tolerances)."""
     import json
     import time
     env = dict(cluster, POWDERBENCH_NO_ARCHIVE="1", POWDERBENCH_RESULTS=str(tmp_path / "results"),
@@ -98,14 +103,26 @@ def test_a_job_stopped_at_its_time_limit_resumes_on_resubmission(cluster, tmp_pa
         time.sleep(1)
     else:
         pytest.fail(f"the run never got going: {_task_state(env, array + '_0')}")
-    subprocess.run(["scancel", "--batch", "--signal=TERM", f"{array}_0"], env=env, check=True,
-                   timeout=30)
+    # the batch shell is the run itself (exec): SIGKILL reaches the Python supervisor
+    # alone, and its solver must not outlive it
+    how = ["--batch", f"--signal={signal_name}"]
+    subprocess.run(["scancel", *how, f"{array}_0"], env=env, check=True, timeout=30)
     while _task_state(env, f"{array}_0") in ("RUNNING", "COMPLETING", "PENDING"):
         time.sleep(1)
+    time.sleep(2)
     first = json.loads((run / "run.json").read_text())
-    assert first["status"] == "interrupted" and first["simulated_s"] < 0.15, first["status"]
+    assert first["status"] == recorded and first["simulated_s"] < 0.15, first["status"]
+    left = subprocess.run(["pgrep", "-f", "twoPhaseEulerFoam"], capture_output=True, text=True)
+    for pid in left.stdout.split():       # no solver of this run outlives its job
+        cwd = Path(f"/proc/{pid}/cwd")
+        assert not (cwd.exists() and cwd.resolve() == (run / "case").resolve()), pid
     again = _cli(*args, "--wait", env=env, timeout=600)
     assert again.returncode == 0, again.stdout + again.stderr
     done = json.loads((run / "run.json").read_text())
     assert done["status"] == "complete" and done["simulated_s"] >= 0.15 - 1e-9
     assert done["started_utc"] == first["started_utc"]          # resumed, not started again
+    local = _cli("run", "conical_hopper", "--engine", "continuum", "--level", "smoke", env=os.environ)
+    assert local.returncode == 0, local.stderr
+    verdict = verify.compare(RESULTS / "conical_hopper" / "continuum" / "smoke", run,
+                             "conical_hopper", "continuum", "smoke")
+    assert verdict.ok, verify.report([verdict])
