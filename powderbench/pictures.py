@@ -107,8 +107,7 @@ def continuum_figure(case: Path, title: str, alpha_max: float, wedge: bool, out:
     picks = picked_times(case)
     if not picks:
         return None
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 3, figsize=(11, 4.6), sharex=True, sharey=True)
+    plt, fig, axes = _panels(len(picks))
     image = None
     for ax, tdir in zip(axes, picks):
         x, y, a = continuum_cells(tdir)
@@ -119,39 +118,45 @@ def continuum_figure(case: Path, title: str, alpha_max: float, wedge: bool, out:
         image = ax.tripcolor(_triangulation(x_mm, y_mm), a, shading="gouraud", cmap="viridis",
                              vmin=0.0, vmax=alpha_max)
         ax.set_title(f"t = {float(tdir.name):.4g} s")
-        ax.set_xlabel("x (mm)")
-    axes[0].set_ylabel("y (mm)")
-    fig.colorbar(image, ax=axes, label="solids fraction alpha.particles", shrink=0.85)
-    fig.suptitle(title)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    return _save(plt, fig, axes, image, "solids fraction alpha.particles", title, out)
 
 
 def particles_figure(run_dir: Path, title: str, out: Path) -> Path | None:
+    """DEM particles by speed at the run's first, middle and last VTK frame."""
     frames = dem_frames(run_dir)
     if len(frames) < 2:
         return None
-    data = [read_vtk_frame(f) for f in (frames[0], frames[-1])]
+    picks = [frames[0], frames[len(frames) // 2], frames[-1]]
+    data = [read_vtk_frame(f) for f in picks]
     speeds = [np.linalg.norm(d["v"], axis=1) if "v" in d else np.zeros(len(d["points"])) for d in data]
     vmax = max(float(s.max()) if len(s) else 0.0 for s in speeds) or 1.0
-    pts = np.concatenate([d["points"] for d in data])
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(8.5, 4.6), sharex=True, sharey=True)
+    pts = 1e3 * np.concatenate([d["points"] for d in data])
+    extent = max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]), 1e-12)
+    plt, fig, axes = _panels(len(picks))
     image = None
-    for ax, d, s, f in zip(axes, data, speeds, (frames[0], frames[-1])):
+    for ax, d, s, f in zip(axes, data, speeds, picks):
         p = 1e3 * d["points"]
-        extent = 1e3 * max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]), 1e-12)
-        ax.set_xlim(1e3 * pts[:, 0].min(), 1e3 * pts[:, 0].max())
-        ax.set_ylim(1e3 * pts[:, 1].min(), 1e3 * pts[:, 1].max())
+        ax.set_xlim(pts[:, 0].min(), pts[:, 0].max())
+        ax.set_ylim(pts[:, 1].min(), pts[:, 1].max())
         ax.set_aspect("equal")
         diameter = 2e3 * float(np.median(d["radius"])) if "radius" in d and len(p) else extent / 100
         image = ax.scatter(p[:, 0], p[:, 1], c=s, s=_marker_area(ax, diameter, extent),
                            cmap="magma", vmin=0.0, vmax=vmax, linewidths=0)
         ax.set_title(f"step {f.stem.rsplit('_', 1)[-1]}: {len(p):,} particles")
+    return _save(plt, fig, axes, image, "particle speed (m/s)", title, out)
+
+
+def _panels(n: int):
+    plt = pyplot()
+    fig, axes = plt.subplots(1, n, figsize=(3.7 * n, 4.6), sharex=True, sharey=True)
+    return plt, fig, list(axes)
+
+
+def _save(plt, fig, axes, image, label: str, title: str, out: Path) -> Path:
+    for ax in axes:
         ax.set_xlabel("x (mm)")
     axes[0].set_ylabel("y (mm)")
-    fig.colorbar(image, ax=axes, label="particle speed (m/s)", shrink=0.85)
+    fig.colorbar(image, ax=axes, label=label, shrink=0.85)
     fig.suptitle(title)
     fig.savefig(out, dpi=110)
     plt.close(fig)

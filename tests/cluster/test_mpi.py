@@ -124,3 +124,39 @@ def test_report_pictures_of_the_parallel_runs(parallel_root, tmp_path):
     # has one row per particle
     assert n == RunRecord.read(dem).particles
     assert frame["v"].shape == (n, 3) and frame["radius"].shape == (n, 1)
+
+
+def test_both_engines_open_in_a_real_vtk_reader(parallel_root):
+    # what ParaView opens, through VTK's own readers: the reconstructed continuum case by
+    # its case.foam (vtkOpenFOAMReader) and a DEM frame (vtkPolyDataReader); counts and
+    # field ranges against the runs' own records
+    vtk = pytest.importorskip("vtk")
+    from vtk.util.numpy_support import vtk_to_numpy
+    run = parallel_root / SCENE / "continuum" / "smoke"
+    rec = RunRecord.read(run)
+    reader = vtk.vtkOpenFOAMReader()
+    reader.SetFileName(str(run / "case" / "case.foam"))
+    reader.UpdateInformation()
+    times = vtk_to_numpy(reader.GetTimeValues())
+    assert abs(times[-1] - rec.simulated_s) < 1e-6 * max(1.0, rec.simulated_s) + 1e-9
+    reader.EnableAllCellArrays()
+    reader.UpdateTimeStep(times[-1])
+    reader.Update()
+    blocks = reader.GetOutput().NewIterator()
+    blocks.InitTraversal()
+    mesh = blocks.GetCurrentDataObject()
+    assert mesh.GetNumberOfCells() == rec.cells
+    alpha = vtk_to_numpy(mesh.GetCellData().GetArray("alpha.particles"))
+    assert alpha.min() >= 0 and alpha.max() <= 0.62 + 0.01
+    dem = parallel_root / SCENE / "dem" / "smoke"
+    frame = sorted((dem / "dumps").glob("particles_[0-9]*.vtk"))[0]
+    points = vtk.vtkPolyDataReader()
+    points.SetFileName(str(frame))
+    points.Update()
+    cloud = points.GetOutput()
+    assert cloud.GetNumberOfPoints() == RunRecord.read(dem).particles
+    radius = vtk_to_numpy(cloud.GetPointData().GetArray("radius"))
+    d = RunRecord.read(dem).extra["dem"]["diameter_m"]
+    assert abs(radius.min() - d / 2) < 1e-9 and abs(radius.max() - d / 2) < 1e-9
+    speed = abs(vtk_to_numpy(cloud.GetPointData().GetArray("v"))).max()
+    assert 0 <= speed < 10.0     # m/s: a free fall through the 0.1 m hopper reaches 1.4
