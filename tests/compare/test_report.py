@@ -54,3 +54,35 @@ def test_one_failing_scene_does_not_lose_the_others(tmp_path):
     assert rows.loc[("no_such_scene", "continuum"), "status"] == "failed"
     assert rows.loc[("slot_hopper", "continuum"), "status"] == "complete"
     assert "no_such_scene continuum: failed" in (tmp_path / "report-smoke.md").read_text()
+
+
+def test_the_report_opens_alone_in_a_browser(written, tmp_path):
+    """The HTML report copied alone to another folder, opened in headless Chromium
+    (Debian's package): every image decodes (naturalWidth > 0), and a screenshot of the
+    page is written beside the report (report-smoke.png), for a person to look at."""
+    import re
+    import shutil
+    import subprocess
+    browser = shutil.which("chromium")
+    if browser is None:
+        pytest.skip("chromium is not installed (make setup installs it)")
+    out, _ = written
+    page = tmp_path / "alone" / "report-smoke.html"
+    page.parent.mkdir()
+    # a probe appended to the copy: the count of images and of those that did not decode
+    probe = ("<script>window.addEventListener('load', () => { const i = [...document.images];"
+             " document.body.dataset.images = i.length;"
+             " document.body.dataset.broken = i.filter(x => !x.complete || x.naturalWidth === 0).length;"
+             " });</script>")
+    page.write_text((out / "report-smoke.html").read_text().replace("</body>", probe + "</body>"))
+    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--virtual-time-budget=10000"]
+    dom = subprocess.run([browser, *flags, "--dump-dom", page.as_uri()], capture_output=True,
+                         text=True, timeout=120)
+    images = re.search(r'data-images="(\d+)"', dom.stdout)
+    broken = re.search(r'data-broken="(\d+)"', dom.stdout)
+    assert images and broken, dom.stderr[-2000:]
+    assert int(images.group(1)) >= 5 and int(broken.group(1)) == 0
+    shot = out / "report-smoke.png"
+    subprocess.run([browser, *flags, "--window-size=1400,5000", f"--screenshot={shot}",
+                    page.as_uri()], capture_output=True, timeout=120)
+    assert shot.exists() and shot.stat().st_size > 50_000
