@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Proves that `make setup` and `make test` work on a bare Debian 12: builds a minimal
+# bookworm root with debootstrap (variant minbase), copies the checkout in (tracked files
+# only, as a fresh clone has them), installs only `make` there, then runs `make setup`
+# and `make test` inside it and prints the time of each and the suite's pass line.
+#
+# Needs: root, debootstrap, network to the Debian mirror and PyPI, about 6 GB of disk
+# and, on 2 cores, about 10 min for the set-up and 15 min for the suite.
+#   scripts/bare-debian-check.sh [ROOT_DIR]      (default: a fresh folder below /tmp)
+set -euo pipefail
+REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+ROOT=${1:-$(mktemp -d /tmp/bare-debian.XXXXXX)}
+MIRROR=${DEBIAN_MIRROR:-http://deb.debian.org/debian}
+
+[ "$(id -u)" = 0 ] || { echo "bare-debian-check: needs root (debootstrap, chroot)"; exit 2; }
+command -v debootstrap >/dev/null || { echo "bare-debian-check: apt-get install debootstrap"; exit 2; }
+
+t0=$(date +%s)
+if [ ! -x "$ROOT/bin/bash" ]; then
+  echo "bare-debian-check: debootstrap bookworm (minbase) into $ROOT"
+  debootstrap --variant=minbase bookworm "$ROOT" "$MIRROR" >"$ROOT.debootstrap.log" 2>&1 \
+    || { tail -20 "$ROOT.debootstrap.log"; exit 1; }
+fi
+cat >"$ROOT/etc/apt/sources.list" <<EOF
+deb $MIRROR bookworm main
+deb $MIRROR bookworm-updates main
+deb http://deb.debian.org/debian-security bookworm-security main
+EOF
+cp /etc/resolv.conf "$ROOT/etc/resolv.conf"
+
+# the checkout as a clone has it: tracked files only, no build, no venv, no results
+rm -rf "$ROOT/pb" && mkdir -p "$ROOT/pb"
+git -C "$REPO" archive HEAD | tar -x -C "$ROOT/pb"
+
+for fs in proc sys dev dev/pts; do
+  mountpoint -q "$ROOT/$fs" || mount --bind "/$fs" "$ROOT/$fs"
+done
+cleanup() { for fs in dev/pts dev sys proc; do umount -l "$ROOT/$fs" 2>/dev/null || true; done; }
+trap cleanup EXIT
+
+inside() { chroot "$ROOT" /usr/bin/env -i HOME=/root PATH=/usr/sbin:/usr/bin:/sbin:/bin LANG=C.UTF-8 bash -c "$1"; }
+inside "apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq make >/dev/null"
+t1=$(date +%s)
+echo "bare-debian-check: root ready with make only in $((t1 - t0)) s"
+
+inside "cd /pb && make setup" >"$ROOT.setup.log" 2>&1 || { tail -30 "$ROOT.setup.log"; exit 1; }
+t2=$(date +%s)
+echo "bare-debian-check: make setup passed in $((t2 - t1)) s"
+
+set +e
+inside "cd /pb && make test" >"$ROOT.test.log" 2>&1
+rc=$?
+set -e
+t3=$(date +%s)
+echo "bare-debian-check: make test ended with exit code $rc in $((t3 - t2)) s: $(grep -E '[0-9]+ (passed|failed)' "$ROOT.test.log" | tail -1)"
+echo "bare-debian-check: logs $ROOT.setup.log, $ROOT.test.log"
+exit $rc
