@@ -1,4 +1,4 @@
-"""The powderbench command line: `powderbench validate|explain|run|compare|report|archive|stress|sweep|tradeoff|closures|orifice|duct-study|scaling|bench-overhead|bench-closure|calibrate-c0|dem-check|doctor ...`."""
+"""The powderbench command line: `powderbench validate|explain|run|compare|report|archive|stress|sweep|tradeoff|closures|orifice|duct-study|scaling|seeds|bench-overhead|bench-closure|calibrate-c0|dem-check|doctor ...`."""
 from __future__ import annotations
 
 import argparse
@@ -419,6 +419,41 @@ def cmd_scaling(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_seeds(args: argparse.Namespace) -> int:
+    """The DEM's seed members of each scene's own cases at a level (comparisons/seeds.py):
+    run what is missing (--run), then print each case's spread."""
+    from .comparisons import collect, seeds
+    names = _scene_args(args.scenes)
+    failed = 0
+    if args.run:
+        engine = engines.get("dem")
+        for name in names:
+            scene = load_scene(name)
+            for case in engine.variants(scene):
+                one = scene if not case else _case_scene(scene, case)
+                for seed in seeds.EXTRA_SEEDS:
+                    records = engine.run(one, args.level, options={"seed": seed},
+                                         variant=seeds.variant(case, seed))
+                    failed += sum(not r.complete for r in records)
+    frame = collect.summary_frame(args.level, names)
+    shown = frame[(frame.engine == "dem") & frame.seed_members.notna()]
+    for _, r in shown.iterrows():
+        unit = "mm" if r.seed_metric == "bed_mean_m" else r.rate_unit
+        scale = 1000.0 if r.seed_metric == "bed_mean_m" else 1.0
+        print(f"{r.scene} {r.variant or '-'}: {r.seed_metric} {scale * r[r.seed_metric]:.5g} {unit}; "
+              f"{int(r.seed_members)} seeds {scale * r.seed_min:.5g}-{scale * r.seed_max:.5g} {unit}, "
+              f"sd {100 * r.seed_sd_rel:.2f}%")
+    if shown.empty:
+        print(f"no DEM case at level {args.level} has seed members yet (run with --run)")
+    return 1 if failed else 0
+
+
+def _case_scene(scene, case: str):
+    """The scene of one of its sweep's cases ('<field>_<value>', as the runners name them)."""
+    from .scenes.overrides import sweep_runs
+    return next(s for name, s in sweep_runs(scene) if name == case)
+
+
 def cmd_orifice(args: argparse.Namespace) -> int:
     """The orifice study (studies/orifice.toml): run what is missing, print the fit."""
     from .reporting import markdown_table
@@ -579,6 +614,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--engine", action="append", default=[], choices=list(engines.models()),
                    help="only this engine (repeatable)")
     p.set_defaults(func=cmd_duct_study)
+    p = sub.add_parser("seeds", help="the DEM's spread over insertion seeds: each scene's own DEM "
+                                      "cases with two more seeds (variants seed_<N>)")
+    p.add_argument("scenes", nargs="*")
+    p.add_argument("--level", default="standard")
+    p.add_argument("--run", action="store_true", help="run the missing members first")
+    p.set_defaults(func=cmd_seeds)
     p = sub.add_parser("scaling", help="strong scaling of one run: wall time, speed-up and "
                                         "efficiency t1 / (N tN) at 1 and --ranks MPI ranks")
     p.add_argument("scene")

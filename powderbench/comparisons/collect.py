@@ -23,7 +23,7 @@ from ..engines import NAMES as ENGINES, variant_names
 from ..paths import REPO, RESULTS, shown
 from ..runs import RunRecord, archive, provenance, read_timeseries
 from ..scenes import Scene, SceneError, load_scene, shipped_scenes
-from . import metrics, references
+from . import metrics, references, seeds
 
 VIBRATION_MODELS = ("wall_heat_flux", "sinusoidal_gravity")
 
@@ -367,7 +367,7 @@ def summary_frame(level: str, scenes: list[str] | None = None, root: Path = RESU
     frame = _add_references(frame)
     frame = _add_engine_differences(frame)
     frame = _add_cost_ratios(frame)
-    return frame
+    return seeds.annotate(frame)
 
 
 def eq41_fits(frame: pd.DataFrame) -> list[dict]:

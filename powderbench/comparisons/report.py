@@ -241,6 +241,16 @@ def eq41_figure(fit: dict, st: Stamp, out: Path) -> Path:
 
 
 # ----------------------------------------------------------------------------- tables
+def _seed_text(r) -> str:
+    """'3 seeds: 150-158 (sd 2.6%)' for a DEM case with seed members (comparisons/seeds.py)."""
+    n = _f(r.get("seed_members"))
+    if not math.isfinite(n):
+        return "–"
+    scale = 1000.0 if r.get("seed_metric") == "bed_mean_m" else 1.0
+    return (f"{int(n)} seeds: {sig(scale * r.seed_min)}-{sig(scale * r.seed_max)}"
+            f"{' mm' if scale != 1.0 else ''} (sd {100 * r.seed_sd_rel:.2g}%)")
+
+
 def display_table(frame: pd.DataFrame) -> pd.DataFrame:
     """The summary table as a person reads it (summary.csv keeps every column, in SI)."""
     rows = []
@@ -271,6 +281,7 @@ def display_table(frame: pd.DataFrame) -> pd.DataFrame:
                 f" (Hall data {pct(r.diff_hall)})" if math.isfinite(_f(r.get("diff_hall"))) else ""),
             "cont. vs DEM": pct(r.get("diff_rate_vs_dem")) if math.isfinite(_f(r.get("diff_rate_vs_dem")))
             else pct(r.get("diff_bed_vs_dem")),
+            "DEM seed spread": _seed_text(r),
             "bed height": bed,
             "Γ": sig(r.get("gamma"), 3),
             "mass bal.": sig(r.get("mass_balance_error"), 2),
