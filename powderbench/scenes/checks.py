@@ -277,8 +277,13 @@ def ladder_problems(scene: Scene) -> list[Problem]:
             out.append(Problem("ladder.dem.diameter_scale", list(lad.dem.diameter_scale),
                                f"the largest DEM particles ({big * d:.6g} m) would not pass the "
                                f"opening of {passage:.6g} m; allowed < {passage / d:.6g}; unit 1"))
+    for knob, values in lad.knobs.items():
+        if len(values) < LADDER_MIN_RUNGS or len(set(values)) != len(values) or min(values) <= 0:
+            out.append(Problem(f"ladder.knobs.{knob}", list(values),
+                               f"a speed knob needs at least {LADDER_MIN_RUNGS} distinct values, "
+                               "each > 0 (the convergence of its metric is judged on them)"))
     if scene.sweep is not None and lad.sweep_value is None and \
-            (lad.continuum.cell_size_m or varying):
+            (lad.continuum.cell_size_m or varying or lad.knobs):
         out.append(Problem("ladder.sweep_value", None,
                            f"the scene sweeps {scene.sweep.field}: say at which value the "
                            f"ladder runs; allowed: a number, e.g. one of "

@@ -187,6 +187,15 @@ class DemLadder(_Strict):
         "1", "particle budget of every DEM rung (default: the base level's)", default=None, gt=0)
 
 
+#: the speed knobs a [ladder.knobs] entry may vary, each alone from the base level: the
+#: continuum's solver settings ([levels.X.continuum]), the DEM's reductions
+#: ([levels.X.dem]) and its run options (dem/physics.py DemOptions)
+Knob = Literal["continuum.max_courant", "continuum.max_time_step_s",
+               "continuum.pressure_tolerance", "continuum.outer_correctors",
+               "dem.diameter_scale", "dem.fill_fraction",
+               "dem.time_step_fraction", "dem.overlap_fraction", "dem.slab_diameters"]
+
+
 class Ladder(_Strict):
     """Resolution ladders of one scene (issue 8): the rungs `powderbench sweep` runs, coarse
     to fine, each an ordinary level built from `base_level` with only the ladder's knob
@@ -203,6 +212,9 @@ class Ladder(_Strict):
                           "a sweep runs its ladder at one point of it)")
     vibration_model: Literal["wall_heat_flux", "sinusoidal_gravity"] | None = Field(
         None, description="the one continuum vibration representation the ladder runs")
+    knobs: dict[Knob, tuple[float, ...]] = Field(
+        default_factory=dict, description="speed knobs, each varied alone from the base level "
+        "over these values (the trade-off report measures what each buys: speed against error)")
 
 
 Measure = Literal["discharge", "time_to_empty", "bed_height"]

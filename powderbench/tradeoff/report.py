@@ -18,7 +18,7 @@ from .. import engines
 from ..paths import REPORTS, RESULTS, shown
 from ..reporting import (footer, html_gallery, html_page_start, html_table, length_text,
                          markdown_table, pyplot, rate_text, seconds_text, sig)
-from . import analysis, c0_transfer, closures, orifice, snapshots
+from . import analysis, c0_transfer, closures, knobs, orifice, snapshots
 from .analysis import METRICS, SceneTradeoff
 from .sweep import TRADEOFF_SCENES
 
@@ -299,6 +299,13 @@ def break_even_text(results: list[SceneTradeoff]) -> str:
     return "\n".join(out)
 
 
+KNOBS_PROSE = ("Each knob ([ladder.knobs] of a scene) is varied alone from the standard level. "
+               "Its error is against the knob's most converged rung (smallest h: the smallest "
+               "Courant number, time step, tolerance or overlap, the most correctors); its speed-up "
+               "is the default setting's CPU s per simulated s over the rung's. The ranking gives, "
+               "per tolerance, the cheapest setting within it. Rungs: `make tradeoff`.")
+
+
 def write_report(scenes=TRADEOFF_SCENES, root: Path = RESULTS, out: Path = REPORTS,
                  wall_s: float | None = None) -> tuple[list[Path], list[SceneTradeoff]]:
     st_ = collect.stamp(STAMP_LEVEL)
@@ -391,12 +398,17 @@ def write_report(scenes=TRADEOFF_SCENES, root: Path = RESULTS, out: Path = REPOR
              markdown_table(c0_table) if len(c0_table) else "no ladder", ""]
     orifice_md = ["## Orifice study: the empty annulus (Beverloo scaling per engine)", "",
                   f"_{stamp}_", "", ORIFICE_PROSE, "", markdown_table(openings_table), ""]
+    knob_frame = knobs.knob_frame(scenes, root)
+    knob_table, knob_rank = knobs.table_text(knob_frame), knobs.ranking_text(knob_frame)
+    knobs_md = ["## Speed knobs: what each buys", "", f"_{stamp}_", "", KNOBS_PROSE, "",
+                markdown_table(knob_rank) if len(knob_rank) else "no knob has a measured ladder yet", "",
+                markdown_table(knob_table) if len(knob_table) else "", ""]
     pr, fr = projection_rows(projs), fit_rows(fits)
     timing = f" Ladders run in {wall_s / 60:.1f} min wall." if wall_s else ""
     md = ["# powderbench: cost against accuracy", "", f"_{stamp}_", "",
           f"Scenes: {', '.join(s.scene.name for s in results)}.{timing}", "",
           "## Grid convergence (every ladder)", "", f"_{stamp}_", "",
-          markdown_table(gci_table) if len(gci_table) else "no ladders", ""] + study_md + orifice_md + c0_md + scenes_md + [
+          markdown_table(gci_table) if len(gci_table) else "no ladders", ""] + knobs_md + study_md + orifice_md + c0_md + scenes_md + [
           "## Cost scaling", "", f"_{stamp}_", "", markdown_table(fr) if len(fr) else "no fits", "",
           "## DEM at the real particle size against the continuum", "", f"_{stamp}_", "",
           markdown_table(pr) if len(pr) else "no runs", "", "## Figures", ""]
@@ -411,6 +423,9 @@ def write_report(scenes=TRADEOFF_SCENES, root: Path = RESULTS, out: Path = REPOR
     h += ["<h2>Grid convergence (every ladder)</h2>",
           html_table(gci_table, stamp) if len(gci_table) else "<p>no ladders</p>",
           html_gallery(figures)]
+    h += ["<h2>Speed knobs: what each buys</h2>", f"<p>{html.escape(KNOBS_PROSE)}</p>",
+          html_table(knob_rank, stamp) if len(knob_rank) else "<p>no knob has a measured ladder yet</p>",
+          html_table(knob_table, stamp) if len(knob_table) else ""]
     h += ["<h2>Closure study (continuum hoppers)</h2>",
           html_table(study_table.drop(columns=["what"]), stamp),
           "<ul>" + "".join(f"<li><b>{html.escape(c.name)}</b>: {html.escape(c.what)}</li>"

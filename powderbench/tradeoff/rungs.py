@@ -39,10 +39,17 @@ class Rung:
     value: float              # its value at this rung
     h: float                  # refinement parameter, -> 0 at the limit the ladder tends to
     h_rule: str
+    #: engine run options of this rung (a DEM option knob), as (name, value) pairs
+    options: tuple = ()
+    kind: str = "ladder"      # "ladder": a resolution rung; "knob": a speed-knob rung
 
     @property
     def label(self) -> str:
         return f"{self.scene_name}/{self.engine}/{self.level_name}"
+
+    @property
+    def option_dict(self) -> dict:
+        return dict(self.options)
 
 
 def level_name(index: int) -> str:
@@ -136,6 +143,55 @@ def rungs(scene: Scene, engine: str) -> list[Rung]:
     return out
 
 
+#: each speed knob: where it is set ("continuum" / "dem": the base level's engine table;
+#: "option": a DEM run option), and h, the refinement parameter (-> 0 at the limit the
+#: knob's rungs tend to), from its value
+KNOBS = {
+    "continuum.max_courant": ("continuum", lambda v: v, "h = maxCo"),
+    "continuum.max_time_step_s": ("continuum", lambda v: v, "h = the time-step cap (s)"),
+    "continuum.pressure_tolerance": ("continuum", lambda v: v, "h = the p_rgh tolerance"),
+    "continuum.outer_correctors": ("continuum", lambda v: 1.0 / v, "h = 1 / nOuterCorrectors"),
+    "dem.diameter_scale": ("dem", lambda v: v, "h = DEM diameter / powder diameter"),
+    "dem.fill_fraction": ("dem", lambda v: 1.0 / v, "h = 1 / fill fraction"),
+    "dem.time_step_fraction": ("option", lambda v: v, "h = dt / Rayleigh time"),
+    "dem.overlap_fraction": ("option", lambda v: v,
+                             "h = impact overlap / d (the contact softening): 0 is the real stiffness"),
+    "dem.slab_diameters": ("option", lambda v: 1.0 / v, "h = 1 / slab depth in diameters"),
+}
+
+
+def knob_level_name(knob: str, index: int) -> str:
+    return f"{knob.split('.', 1)[1]}_{index}"
+
+
+def knob_rungs(scene: Scene, engine: str) -> list[Rung]:
+    """The speed-knob rungs of one engine ([ladder.knobs]), knob by knob, each value
+    varied alone from the base level: level `<knob>_<i>` (e.g. max_courant_0), or for a
+    DEM run option the base level itself run with that option."""
+    lad = scene.ladder
+    if lad is None or not lad.knobs:
+        return []
+    base = scene.levels[lad.base_level]
+    out = []
+    for knob, values in lad.knobs.items():
+        if not knob.startswith(f"{engine}."):
+            continue
+        where, h_of, rule = KNOBS[knob]
+        key = knob.split(".", 1)[1]
+        for i, value in enumerate(values):
+            options: tuple = ()
+            if where == "option":
+                level, options = base, ((key, value),)
+            else:
+                table = getattr(base, where)
+                cast = int(value) if isinstance(getattr(table, key), int) else value
+                level = base.model_copy(update={where: table.model_copy(update={key: cast})})
+            name = knob_level_name(knob, i)
+            out.append(Rung(scene.name, engine, i, name, level, _rung_scene(scene, name, level),
+                            knob, value, h_of(value), rule, options, "knob"))
+    return out
+
+
 def representative_h(rungs_cells: list[tuple[float, int | None]]) -> list[float]:
     """Continuum: the representative cell size of each rung from its real cell count,
     h_i = h_0 (N_0 / N_i)^(1/D) (Celik et al. 2008), anchored at the coarsest nominal size:
@@ -147,5 +203,5 @@ def representative_h(rungs_cells: list[tuple[float, int | None]]) -> list[float]
     return [h0 * (n0 / n) ** (1.0 / CONTINUUM_MESH_DIMENSION) for _, n in rungs_cells]
 
 
-__all__ = ["Rung", "rungs", "has_ladder", "dem_knob", "level_name", "representative_h",
-           "ENGINES"]
+__all__ = ["Rung", "rungs", "knob_rungs", "KNOBS", "has_ladder", "dem_knob", "level_name",
+           "representative_h", "ENGINES"]

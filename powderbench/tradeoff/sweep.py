@@ -29,7 +29,8 @@ from pathlib import Path
 from ..paths import REPO, REPORTS, RESULTS, shown
 from ..progress import Tally
 from ..scenes import SceneError, load_scene
-from .rungs import ENGINES, Rung, has_ladder, rungs
+from .knobs import is_default
+from .rungs import ENGINES, Rung, has_ladder, knob_rungs, rungs
 
 #: the scenes `powderbench tradeoff` / `make tradeoff` runs
 TRADEOFF_SCENES = ("conical_hopper", "slot_hopper", "hall_in625", "vibrated_bed")
@@ -95,10 +96,12 @@ def plan(scene_names, engines=ENGINES) -> tuple[list[Task], list[str]]:
             notes.append(f"INVALID {err}")
             continue
         for engine in engines:
-            if not has_ladder(scene, engine):
+            # the default rung is the base level's own run, never run again as a rung
+            knobs = [r for r in knob_rungs(scene, engine) if not is_default(scene, r)]
+            if not has_ladder(scene, engine) and not knobs:
                 notes.append(f"{name}: no {engine} ladder in its [ladder] table")
                 continue
-            tasks += [Task(r) for r in rungs(scene, engine)]
+            tasks += [Task(r) for r in rungs(scene, engine)] + [Task(r) for r in knobs]
     return tasks, notes
 
 
@@ -106,7 +109,7 @@ def _command(task: Task, force: bool, np_ranks: int) -> list[str]:
     r = task.rung
     cmd = [sys.executable, "-m", "powderbench.tradeoff.sweep", "rung", r.scene_name, r.engine,
            str(r.index), "--np", str(np_ranks)]
-    return cmd + (["--force"] if force else [])
+    return cmd + (["--knob", r.knob] if r.kind == "knob" else []) + (["--force"] if force else [])
 
 
 def run_tasks(tasks: list[Task], jobs: int = 1, force: bool = False, np_ranks: int = 1,
@@ -192,14 +195,17 @@ def sweep(scene_names, engines=ENGINES, jobs: int = 1, force: bool = False,
 
 
 # ------------------------------------------------------------------------ the child
-def _run_one(scene_name: str, engine: str, index: int, force: bool, np_ranks: int) -> int:
+def _run_one(scene_name: str, engine: str, index: int, force: bool, np_ranks: int,
+             knob: str | None = None) -> int:
     from .. import engines
     scene = load_scene(scene_name)
-    rung = rungs(scene, engine)[index]
+    rung = (rungs(scene, engine) if knob is None else
+            [r for r in knob_rungs(scene, engine) if r.knob == knob])[index]
     runner = engines.get(engine)
     print(f"{rung.label}: {rung.knob} = {rung.value:g}, h = {rung.h:.6g} ({rung.h_rule})", flush=True)
     try:
-        records = runner.run(rung.scene, rung.level_name, np_ranks, force=force)
+        records = runner.run(rung.scene, rung.level_name, np_ranks, force=force,
+                             options=rung.option_dict or None)
     except runner.RefusedScene as err:
         print(f"REFUSED {rung.label}: {err}", flush=True)
         return 2
@@ -218,9 +224,10 @@ def main(argv: list[str] | None = None) -> int:
     c.add_argument("index", type=int)
     c.add_argument("--force", action="store_true")
     c.add_argument("--np", type=int, default=1)
+    c.add_argument("--knob", default=None, help="a speed-knob rung of this knob ([ladder.knobs])")
     args = p.parse_args(argv)
     try:
-        return _run_one(args.scene, args.engine, args.index, args.force, args.np)
+        return _run_one(args.scene, args.engine, args.index, args.force, args.np, args.knob)
     except KeyboardInterrupt:
         return 130
 

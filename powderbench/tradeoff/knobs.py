@@ -1,0 +1,147 @@
+"""The speed knobs ([ladder.knobs]): what each buys. Every rung of a knob is the base
+level with that one knob changed; its metric (the Eq 39 rate, else the bed height) is
+compared with the knob's most converged rung (the smallest h, rungs.KNOBS), its cost (CPU
+s per simulated s) with the rung at the knob's default value, and the table ranks, per
+scene and engine, the cheapest setting of each knob whose error stays within a tolerance.
+A DEM error inside the case's seed spread (comparisons/seeds.py) is marked so: chance.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pandas as pd
+
+from ..comparisons import collect
+from ..dem.physics import DemOptions
+from ..paths import RESULTS
+from ..scenes import load_scene, scene_hash
+from . import study_runs
+from .rungs import KNOBS, ENGINES, knob_rungs
+
+#: the error tolerances the ranking is given at (relative)
+TOLERANCES = (0.01, 0.05, 0.10)
+
+
+def default_value(scene, knob: str) -> float:
+    """The knob's value at the base level (or the DEM option's default)."""
+    where, _, _ = KNOBS[knob]
+    key = knob.split(".", 1)[1]
+    if where == "option":
+        return float(getattr(DemOptions(), key))
+    return float(getattr(getattr(scene.levels[scene.ladder.base_level], where), key))
+
+
+def is_default(scene, rung) -> bool:
+    """The rung at the knob's default value: the base level as it is, so its run is the
+    base level's own (never run again as a rung)."""
+    return math.isclose(rung.value, default_value(scene, rung.knob), rel_tol=1e-9)
+
+
+def base_case(scene, engine: str):
+    """(variant, scene) of the base level's own run the knob rungs share the set-up of:
+    the ladder's sweep value and vibration representation, as the runners name them."""
+    from ..scenes.overrides import sweep_runs
+    lad = scene.ladder
+    name, case = None, scene
+    if scene.sweep is not None:
+        leaf = scene.sweep.field.rsplit(".", 1)[-1]
+        name, case = next((n, c) for n, c in sweep_runs(scene)
+                          if n == f"{leaf}_{lad.sweep_value:g}")
+    if engine == "continuum" and lad.vibration_model is not None:
+        from ..continuum.runner import variants
+        wanted = next(v for v in variants(scene) if v.vibration_model == lad.vibration_model
+                      and (name is None or v.name.startswith(name)))
+        return wanted.name, wanted.scene
+    return name, case
+
+
+def _metric(row: dict) -> tuple[str, float]:
+    for key in ("rate", "bed_mean_m"):
+        v = row.get(key, math.nan)
+        if isinstance(v, float) and math.isfinite(v):
+            return key, v
+    return "", math.nan
+
+
+def knob_frame(scene_names, root: Path = RESULTS) -> pd.DataFrame:
+    rows = []
+    for name in scene_names:
+        scene = load_scene(name)
+        for engine in ENGINES:
+            for rung in knob_rungs(scene, engine):
+                if is_default(scene, rung):     # the base level's own run is this rung
+                    variant, base_scene = base_case(scene, engine)
+                    run, origin, stale = study_runs.run_at(name, engine, variant, root,
+                                                           scene_hash(base_scene),
+                                                           level=scene.ladder.base_level)
+                else:
+                    run, origin, stale = study_runs.run_at(name, engine, None, root,
+                                                           scene_hash(rung.scene), level=rung.level_name)
+                ok = run.status == "complete" and not stale
+                row = collect.run_row(run) if ok else {}
+                key, value = _metric(row)
+                sim = float(run.record.simulated_s) if ok and run.record.simulated_s else math.nan
+                rows.append({"scene": name, "engine": engine, "knob": rung.knob, "value": rung.value,
+                             "h": rung.h, "default": default_value(scene, rung.knob),
+                             "status": "stale" if stale and run.status == "complete" else run.status,
+                             "metric": key, "metric_value": value,
+                             "cpu_per_sim_s": float(run.record.cpu_s) / sim if ok and sim > 0 else math.nan,
+                             "source": origin})
+    frame = pd.DataFrame(rows)
+    if frame.empty:
+        return frame
+    frame["error"] = math.nan
+    frame["speed_up"] = math.nan
+    for _, g in frame.groupby(["scene", "engine", "knob"]):
+        done = g[g.metric_value.notna()]
+        if done.empty:
+            continue
+        converged = done.loc[done.h.idxmin()]
+        frame.loc[done.index, "error"] = done.metric_value / converged.metric_value - 1
+        base = done[[math.isclose(v, d, rel_tol=1e-9) for v, d in zip(done.value, done.default)]]
+        if not base.empty:
+            frame.loc[done.index, "speed_up"] = base.cpu_per_sim_s.iloc[0] / done.cpu_per_sim_s
+    return frame
+
+
+def ranking(frame: pd.DataFrame, tolerance: float) -> pd.DataFrame:
+    """Per scene, engine and knob: the setting with the largest speed-up over the default
+    whose error against the knob's converged rung is within `tolerance`."""
+    rows = []
+    if frame.empty:
+        return pd.DataFrame(rows)
+    for (scene, engine, knob), g in frame.groupby(["scene", "engine", "knob"]):
+        fine = g[(g.error.abs() <= tolerance) & g.speed_up.notna()]
+        if fine.empty:
+            continue
+        best = fine.loc[fine.speed_up.idxmax()]
+        rows.append({"scene": scene, "engine": engine, "knob": knob, "tolerance": tolerance,
+                     "value": best.value, "default": best.default, "speed_up": best.speed_up,
+                     "error": best.error})
+    out = pd.DataFrame(rows)
+    return out.sort_values("speed_up", ascending=False) if not out.empty else out
+
+
+def table_text(frame: pd.DataFrame) -> pd.DataFrame:
+    def num(x, fmt):
+        return format(x, fmt) if isinstance(x, float) and math.isfinite(x) else "–"
+    return pd.DataFrame([{
+        "scene": r.scene, "engine": r.engine, "knob": r.knob, "value": f"{r.value:g}"
+        + (" (default)" if math.isclose(r.value, r.default, rel_tol=1e-9) else ""),
+        "status": r.status, "metric": f"{r.metric} {num(r.metric_value, '.5g')}" if r.metric else "–",
+        "vs converged rung": num(100 * r.error, "+.2f") + ("%" if math.isfinite(r.error) else ""),
+        "CPU s / sim s": num(r.cpu_per_sim_s, ".4g"), "speed-up vs default": num(r.speed_up, ".2f"),
+        "source": r.source} for _, r in frame.iterrows()])
+
+
+def ranking_text(frame: pd.DataFrame) -> pd.DataFrame:
+    parts = [ranking(frame, t) for t in TOLERANCES]
+    parts = [p for p in parts if not p.empty]
+    if not parts:
+        return pd.DataFrame()
+    out = pd.concat(parts)
+    return pd.DataFrame([{"tolerance": f"{100 * r.tolerance:g}%", "scene": r.scene, "engine": r.engine,
+                          "knob": r.knob, "setting": f"{r.value:g} (default {r.default:g})",
+                          "speed-up": f"{r.speed_up:.2f}", "error": f"{100 * r.error:+.2f}%"}
+                         for _, r in out.iterrows()])

@@ -1,0 +1,55 @@
+"""Speed knobs ([ladder.knobs], tradeoff/knobs.py) on runs written here with a known answer:
+the conical hopper's continuum maxCo at 0.15, 0.3 (its default: the standard level's own
+run) and 0.6 with Eq 39 rates 100, 101 and 104 g/s at 20, 10 and 5 CPU s per simulated s.
+Against the most converged rung (0.15): errors 0, +1% and +4%; speed-ups over the default
+0.5, 1 and 2; within 5% the cheapest setting is 0.6 (2x), within 1% the default."""
+import math
+
+import numpy as np
+import pandas as pd
+
+from powderbench import engines
+from powderbench.runs import RunRecord, run_dir, write_timeseries
+from powderbench.runs.record import results_under
+from powderbench.scenes import load_scene, scene_hash
+from powderbench.tradeoff import knobs, sweep
+from powderbench.tradeoff.rungs import knob_rungs
+
+
+def _write(scene, level, rate_kg_s, cpu_per_sim_s):
+    t = np.linspace(0.0, 1.0, 200)
+    out = run_dir(scene.name, "continuum", level)
+    write_timeseries(out, pd.DataFrame({"t_s": t, "mass_in_domain_kg": 0.2 - rate_kg_s * t,
+                                        "mass_out_kg": rate_kg_s * t}))
+    RunRecord(scene=scene.name, scene_hash=scene_hash(scene), engine="continuum",
+              engine_version="test", level=level, code_hash=engines.get("continuum").code_hash(),
+              status="complete", simulated_s=1.0, cpu_s=cpu_per_sim_s).write(out)
+
+
+def test_rungs_skip_the_default_and_name_their_levels():
+    scene = load_scene("conical_hopper")
+    courant = [r for r in knob_rungs(scene, "continuum") if r.knob == "continuum.max_courant"]
+    assert [r.level_name for r in courant] == ["max_courant_0", "max_courant_1", "max_courant_2"]
+    assert [knobs.is_default(scene, r) for r in courant] == [False, True, False]
+    assert courant[2].scene.levels["max_courant_2"].continuum.max_courant == 0.6
+    dt = [r for r in knob_rungs(scene, "dem") if r.knob == "dem.time_step_fraction"]
+    assert dt[0].option_dict == {"time_step_fraction": 0.1}
+    planned = {t.rung.level_name for t in sweep.plan(["conical_hopper"])[0] if t.rung.kind == "knob"}
+    assert "max_courant_1" not in planned and "max_courant_0" in planned
+
+
+def test_error_speed_up_and_ranking(tmp_path):
+    scene = load_scene("conical_hopper")
+    courant = {r.value: r for r in knob_rungs(scene, "continuum") if r.knob == "continuum.max_courant"}
+    with results_under(tmp_path):
+        _write(courant[0.15].scene, "max_courant_0", 0.100, 20.0)
+        _write(scene, "standard", 0.101, 10.0)
+        _write(courant[0.6].scene, "max_courant_2", 0.104, 5.0)
+        frame = knobs.knob_frame(["conical_hopper"], root=tmp_path)
+    g = frame[frame.knob == "continuum.max_courant"].set_index("value")
+    assert np.allclose(g.error.loc[[0.15, 0.3, 0.6]], [0.0, 0.01, 0.04], atol=1e-6)
+    assert np.allclose(g.speed_up.loc[[0.15, 0.3, 0.6]], [0.5, 1.0, 2.0])
+    best5 = knobs.ranking(frame, 0.05).iloc[0]
+    assert best5.knob == "continuum.max_courant" and best5.value == 0.6 and math.isclose(best5.speed_up, 2.0)
+    best1 = knobs.ranking(frame, 0.0100001)
+    assert best1[best1.knob == "continuum.max_courant"].iloc[0].value == 0.3
