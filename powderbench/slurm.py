@@ -229,9 +229,57 @@ def add_options(parser) -> None:
     parser.add_argument("--wait", action="store_true", help="slurm: wait for the report job")
 
 
+#: where the [cluster] table is read from: $POWDERBENCH_CONFIG, else this file if it exists
+CONFIG_FILE = Path.home() / ".config" / "powderbench" / "config.toml"
+
+
+def config_path() -> Path | None:
+    import os
+    named = os.environ.get("POWDERBENCH_CONFIG")
+    if named:
+        return Path(named)
+    return CONFIG_FILE if CONFIG_FILE.exists() else None
+
+
+def cluster_config(path: Path | None = None) -> dict:
+    """The [cluster] table of the config file (partition, account, time_limit_min,
+    signal_lead_s, sbatch_options), validated; {} without a file. A bad entry is an error
+    naming the key, its value, what is allowed and the unit."""
+    import tomllib
+    path = path or config_path()
+    if path is None:
+        return {}
+    try:
+        table = tomllib.loads(Path(path).read_text()).get("cluster", {})
+    except (OSError, tomllib.TOMLDecodeError) as err:
+        raise SlurmError(f"{path}: cannot read the config file: {err}") from None
+    allowed = {"partition": str, "account": str, "time_limit_min": int, "signal_lead_s": int,
+               "sbatch_options": list}
+    for key, value in table.items():
+        if key not in allowed:
+            raise SlurmError(f"{path}: cluster.{key} = {value!r}: unknown key; allowed "
+                             f"{', '.join(allowed)}")
+        if not isinstance(value, allowed[key]) or isinstance(value, bool):
+            raise SlurmError(f"{path}: cluster.{key} = {value!r}: allowed a {allowed[key].__name__}")
+        if key in ("time_limit_min", "signal_lead_s") and value <= 0:
+            unit = "min" if key == "time_limit_min" else "s"
+            raise SlurmError(f"{path}: cluster.{key} = {value}: allowed > 0; unit {unit}")
+    return table
+
+
 def options_from(args) -> ClusterOptions:
-    return ClusterOptions(partition=args.partition, account=args.account,
-                          time_limit_min=args.time_limit_min, extra=tuple(args.sbatch_option))
+    """The flags, over the config file's [cluster] table, over the cluster's defaults; a
+    bad config file stops the command before anything is submitted (exit 2)."""
+    try:
+        conf = cluster_config()
+    except SlurmError as err:
+        print(f"ERROR --executor slurm: {err}", file=sys.stderr)
+        raise SystemExit(2) from None
+    return ClusterOptions(partition=args.partition or conf.get("partition"),
+                          account=args.account or conf.get("account"),
+                          time_limit_min=args.time_limit_min or conf.get("time_limit_min"),
+                          signal_lead_s=conf.get("signal_lead_s", ClusterOptions.signal_lead_s),
+                          extra=tuple(conf.get("sbatch_options", ())) + tuple(args.sbatch_option))
 
 
 def submit_and_tell(tasks: list[Task], level: str, name: str, options: ClusterOptions,
