@@ -42,15 +42,15 @@ class Case:
     name: str
     engine: str
     sets: tuple[str, ...]                # merged and without the shipped values
+    scene_name: str = "wavy_duct"
 
     @property
     def scene_and_variant(self) -> tuple[Scene, str | None]:
+        """The case's scene and its variant name (None: the shipped scene itself)."""
         scene = load_scene(self.scene_name)
         if not self.sets:
             return scene, None
         return apply_overrides(scene, list(self.sets))
-
-    scene_name: str = "wavy_duct"
 
 
 def load_study(path: Path = STUDY_FILE) -> Study:
