@@ -165,14 +165,18 @@ def submissions(root: Path | None = None) -> list[Submission]:
 
 
 def job_states(job: str) -> dict[str, str]:
-    """{job or array-task id: Slurm state} from squeue, else scontrol (finished jobs stay
-    there for MinJobAge), else {}."""
+    """{job or array-task id: Slurm state} from squeue, else sacct (the accounting
+    database: finished jobs for good), else scontrol (finished jobs stay there for
+    MinJobAge), else {}."""
     states = {}
     q = subprocess.run(["squeue", "-h", "-r", "-j", job, "-o", "%i %T"], capture_output=True,
                        text=True, timeout=30)
     for line in q.stdout.splitlines():
         jid, _, state = line.partition(" ")
         states[jid] = state.strip()
+    if states:
+        return states
+    states = accounting_states(job)
     if states:
         return states
     s = subprocess.run(["scontrol", "-o", "show", "job", job], capture_output=True, text=True,
@@ -184,6 +188,35 @@ def job_states(job: str) -> dict[str, str]:
             jid = f"{fields.get('ArrayJobId', jid)}_{fields['ArrayTaskId']}"
         states[jid] = fields.get("JobState", "?")
     return states
+
+
+def accounting_states(job: str) -> dict[str, str]:
+    """{job or array-task id: state} from sacct; {} where there is no accounting."""
+    if shutil.which("sacct") is None:
+        return {}
+    try:
+        a = subprocess.run(["sacct", "-n", "-X", "-P", "-j", job, "--format=JobID,State"],
+                           capture_output=True, text=True, timeout=30)
+    except subprocess.TimeoutExpired:
+        return {}
+    if a.returncode != 0:
+        return {}
+    states = {}
+    for line in a.stdout.splitlines():
+        jid, _, state = line.partition("|")
+        if jid:
+            states[jid] = state.split()[0] if state.strip() else "?"
+    return states
+
+
+def accounting_lines(job: str) -> list[str]:
+    """sacct's lines of a job (JobID, name, state, elapsed, CPU time, exit code, max RSS);
+    [] without accounting."""
+    if shutil.which("sacct") is None:
+        return []
+    a = subprocess.run(["sacct", "-j", job, "--format=JobID%18,JobName%14,State,Elapsed,"
+                        "TotalCPU,ExitCode,MaxRSS"], capture_output=True, text=True, timeout=30)
+    return a.stdout.splitlines() if a.returncode == 0 else []
 
 
 def status_lines(root: Path | None = None, last: int = 3) -> list[str]:
@@ -202,6 +235,10 @@ def status_lines(root: Path | None = None, last: int = 3) -> list[str]:
             runs = (_run_statuses(t["scene"], t["engine"], t.get("level") or sub.level, root)
                     if t.get("level", sub.level) else shlex.join(t["argv"][3:]))
             lines.append(f"  task {t['index']:>3}  {state:<11} {t['engine']} {t['scene']}: {runs}")
+        account = accounting_lines(sub.array_job)
+        if account:
+            lines.append("  sacct:")
+            lines += [f"    {line}" for line in account]
     return lines
 
 

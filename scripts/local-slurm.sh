@@ -8,7 +8,10 @@
 #   scripts/local-slurm.sh status [DIR]
 #
 # Needs root (munged runs as user munge, the Slurm daemons as root) and Debian's
-# slurmctld slurmd slurm-client munge packages (`make setup` installs them).
+# slurmctld slurmd slurm-client munge packages (`make setup` installs them). With
+# slurmdbd and mariadb-server installed too (`make setup` does), job accounting runs as on
+# a cluster: a MariaDB of its own in DIR/mysql (port 3307, local only) behind slurmdbd, so
+# that `sacct` answers.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cmd=${1:-status}
@@ -42,7 +45,9 @@ SelectTypeParameters=CR_Core
 ReturnToService=2
 JobAcctGatherType=jobacct_gather/linux
 JobAcctGatherFrequency=5
-AccountingStorageType=accounting_storage/none
+AccountingStorageType=$ACCOUNTING
+AccountingStorageHost=$HOST
+AccountingStoragePort=6819
 JobCompType=jobcomp/filetxt
 JobCompLoc=$DIR/log/jobcomp.txt
 MpiDefault=none
@@ -54,6 +59,42 @@ CONF
 }
 
 running() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+
+have_accounting() { command -v slurmdbd >/dev/null && command -v mariadbd >/dev/null; }
+
+start_accounting() {
+  # a database of its own for slurmdbd (no grant tables: it listens on 127.0.0.1 only)
+  mkdir -p "$DIR/mysql" "$DIR/log"
+  if [ ! -d "$DIR/mysql/mysql" ]; then
+    mariadb-install-db --no-defaults --datadir="$DIR/mysql" --user=root --skip-test-db \
+      >"$DIR/log/mysql-install.log" 2>&1
+  fi
+  if ! running "$DIR/mysql.pid"; then
+    mariadbd --no-defaults --datadir="$DIR/mysql" --socket="$DIR/mysql.sock" --port=3307 \
+      --bind-address=127.0.0.1 --user=root --skip-grant-tables --pid-file="$DIR/mysql.pid" \
+      --log-error="$DIR/log/mysql.err" >/dev/null 2>&1 &
+    for _ in $(seq 1 60); do [ -S "$DIR/mysql.sock" ] && break; sleep 0.5; done
+  fi
+  cat > "$DIR/slurmdbd.conf" <<DBD
+AuthType=auth/munge
+DbdHost=$HOST
+DbdPort=6819
+SlurmUser=root
+LogFile=$DIR/log/slurmdbd.log
+PidFile=$DIR/slurmdbd.pid
+StorageType=accounting_storage/mysql
+StorageHost=127.0.0.1
+StoragePort=3307
+StorageUser=root
+StorageLoc=slurm_acct_db
+DBD
+  chmod 600 "$DIR/slurmdbd.conf"
+  running "$DIR/slurmdbd.pid" || slurmdbd
+  for _ in $(seq 1 60); do
+    sacctmgr -n list cluster >/dev/null 2>&1 && break; sleep 0.5
+  done
+  sacctmgr -i -Q add cluster local >/dev/null 2>&1 || true
+}
 
 start_munge() {
   if pgrep -x munged >/dev/null; then return; fi
@@ -71,8 +112,11 @@ case "$cmd" in
     [ "$(id -u)" = 0 ] || { say "needs root"; exit 1; }
     command -v slurmctld >/dev/null || { say "slurmctld missing: apt-get install slurmctld slurmd slurm-client munge"; exit 1; }
     getent hosts "$HOST" >/dev/null || echo "127.0.0.1 $HOST" >> /etc/hosts
+    ACCOUNTING=accounting_storage/none
+    have_accounting && ACCOUNTING=accounting_storage/slurmdbd
     write_conf
     start_munge
+    [ "$ACCOUNTING" = accounting_storage/none ] || start_accounting
     running "$DIR/slurmctld.pid" || slurmctld
     running "$DIR/slurmd.pid" || slurmd
     for _ in $(seq 1 60); do
@@ -83,7 +127,7 @@ case "$cmd" in
     say "the node did not come up; logs in $DIR/log"; tail -5 "$DIR/log/"*.log >&2 || true; exit 1
     ;;
   stop)
-    for d in slurmd slurmctld; do
+    for d in slurmd slurmctld slurmdbd mysql; do
       if running "$DIR/$d.pid"; then kill "$(cat "$DIR/$d.pid")"; fi
     done
     say "stopped"

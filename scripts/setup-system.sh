@@ -7,10 +7,11 @@ set -euo pipefail
 SRC_DIR=${POWDERBENCH_THIRD_PARTY:-$(cd "$(dirname "$0")/.." && pwd)/third_party}
 # g++ and make build wmake's tools, the solver and the user library: a bare Debian 12
 # has neither (the packaged OpenFOAM does not pull a compiler in)
-# Slurm (22.05) and munge: `--executor slurm` and its tests on a single-node Slurm
-# (scripts/local-slurm.sh); chromium: the tests open the HTML reports in a real browser
+# Slurm (22.05), munge, slurmdbd and MariaDB (its job accounting, so that sacct answers):
+# `--executor slurm` and its tests on a single-node Slurm (scripts/local-slurm.sh);
+# chromium: the tests open the HTML reports in a real browser
 packages=(openfoam libopenfoam liggghts openmpi-bin bzip2 dpkg-dev g++ make
-          slurmctld slurmd slurm-client munge chromium)
+          slurmctld slurmd slurm-client munge slurmdbd mariadb-server chromium)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -64,6 +64,10 @@ def test_runs_on_slurm_equal_the_local_ones(cluster, tmp_path):
     lines = [line for line in status.stdout.splitlines() if line.strip().startswith("task")]
     assert len(lines) == 2 and all("COMPLETED" in line and "1 complete" in line for line in lines), \
         status.stdout
+    if shutil.which("slurmdbd") and shutil.which("mariadbd"):    # accounting: sacct answers
+        account = status.stdout.split("sacct:", 1)[-1]
+        assert "sacct:" in status.stdout and account.count("COMPLETED") >= 2, status.stdout
+        print(status.stdout)          # the sacct lines, for the record (pytest -s shows them)
 
 
 def _task_state(env, job: str) -> str:
