@@ -1,4 +1,4 @@
-"""The powderbench command line: `powderbench validate|explain|run|compare|report|archive|stress|sweep|tradeoff|closures|orifice|duct-study|scaling|seeds|bench-overhead|bench-closure|calibrate-c0|dem-check|doctor ...`."""
+"""The powderbench command line: `powderbench validate|explain|run|compare|report|archive|stress|sweep|tradeoff|closures|orifice|duct-study|scaling|seeds|view|bench-overhead|bench-closure|calibrate-c0|dem-check|doctor ...`."""
 from __future__ import annotations
 
 import argparse
@@ -408,6 +408,26 @@ def cmd_duct_study(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def cmd_view(args: argparse.Namespace) -> int:
+    """The ParaView command that opens a run (both engines' runs of a scene side by side
+    when --engine is not given)."""
+    from .runs import run_dir
+    files = []
+    names = [args.engine] if args.engine else list(engines.models())
+    for name in names:
+        directory = run_dir(args.scene, name, args.level, args.variant)
+        found = engines.get(name).viewer_files(directory)
+        if not found:
+            _complain(f"ERROR {directory}: no {name} files to open (run it first: powderbench run "
+                      f"{args.scene} --engine {name} --level {args.level})")
+        files += found
+    if not files:
+        return 1
+    import shlex
+    print("paraview " + " ".join(shlex.quote(str(f)) for f in files))
+    return 0
+
+
 def cmd_scaling(args: argparse.Namespace) -> int:
     """Strong scaling: the run at each rank count (reused when made), then the table."""
     from . import scaling
@@ -614,6 +634,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--engine", action="append", default=[], choices=list(engines.models()),
                    help="only this engine (repeatable)")
     p.set_defaults(func=cmd_duct_study)
+    p = sub.add_parser("view", help="print the ParaView command that opens a run's fields "
+                                     "(continuum case.foam, DEM particle frames and walls)")
+    p.add_argument("scene")
+    p.add_argument("--engine", choices=list(engines.models()), help="default: every model engine")
+    p.add_argument("--level", default="standard")
+    p.add_argument("--variant", default=None)
+    p.set_defaults(func=cmd_view)
     p = sub.add_parser("seeds", help="the DEM's spread over insertion seeds: each scene's own DEM "
                                       "cases with two more seeds (variants seed_<N>)")
     p.add_argument("scenes", nargs="*")

@@ -127,6 +127,10 @@ class Engine:
     def vibration_model(self, record: RunRecord, frequency_Hz: float | None) -> str:
         return ""
 
+    def viewer_files(self, run_dir: Path) -> list[Path]:
+        """What ParaView opens of a run (none for an engine that writes no fields)."""
+        return []
+
     def picture(self, run_dir: Path, scene: Scene, title: str, out: Path) -> Path | None:
         """A PNG of the powder in the run at `out` (powderbench/pictures.py), or None when
         the engine draws none or the run left nothing to draw."""

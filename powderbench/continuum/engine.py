@@ -109,6 +109,10 @@ class ContinuumEngine(Engine):
             problems.append("mass balance")
         return not problems, ", ".join(parts) + (f"; OUT: {', '.join(problems)}" if problems else "")
 
+    def viewer_files(self, run_dir: Path) -> list[Path]:
+        foam = run_dir / "case" / "case.foam"
+        return [foam] if foam.exists() else []
+
     def picture(self, run_dir: Path, scene: Scene, title: str, out: Path) -> Path | None:
         from ..pictures import continuum_figure, picked_times
         from .foam import run_utility

@@ -74,6 +74,14 @@ class DemEngine(Engine):
             parts.append(f"settled overlap {ov:.2g} d")
         return n == 0, ", ".join(parts) + ("" if n == 0 else "; OUT: particle balance")
 
+    def viewer_files(self, run_dir):
+        # ParaView opens particles_<step>.vtk as one time series through the group name
+        frames = [f for f in (run_dir / "dumps").glob("particles_*.vtk") if "boundingBox" not in f.name]
+        group = [run_dir / "dumps" / "particles_..vtk"] if frames else []
+        # the walls of the main phase: the plug and lid that hold the fill are gone by then
+        walls = [m for m in sorted((run_dir / "meshes").glob("*.stl")) if m.stem not in ("plug", "lid")]
+        return group + walls
+
     def picture(self, run_dir, scene: Scene, title: str, out):
         from ..pictures import particles_figure
         return particles_figure(run_dir, f"{title}: particles by speed", out)

@@ -160,3 +160,11 @@ def test_both_engines_open_in_a_real_vtk_reader(parallel_root):
     assert abs(radius.min() - d / 2) < 1e-9 and abs(radius.max() - d / 2) < 1e-9
     speed = abs(vtk_to_numpy(cloud.GetPointData().GetArray("v"))).max()
     assert 0 <= speed < 10.0     # m/s: a free fall through the 0.1 m hopper reaches 1.4
+
+
+def test_view_prints_the_paraview_command(parallel_root):
+    env = dict(os.environ, POWDERBENCH_NO_ARCHIVE="1", POWDERBENCH_RESULTS=str(parallel_root))
+    view = _cli("view", SCENE, "--level", "smoke", env=env)
+    assert view.returncode == 0, view.stderr
+    assert view.stdout.startswith("paraview ") and "case.foam" in view.stdout
+    assert "particles_..vtk" in view.stdout and "walls.stl" in view.stdout and "plug.stl" not in view.stdout
