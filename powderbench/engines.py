@@ -84,6 +84,10 @@ class Engine:
         ('' for the scene itself)."""
         return [""]
 
+    def variant_scenes(self, scene: Scene) -> list[tuple[str, Scene]]:
+        """(folder name, the scene it runs) of each run `variants` names."""
+        return [("", scene)]
+
     def code_hash(self) -> str:
         raise NotImplementedError
 

@@ -84,6 +84,10 @@ class ContinuumEngine(Engine):
         from . import runner
         return [v.name or "" for v in runner.variants(scene)]
 
+    def variant_scenes(self, scene: Scene):
+        from . import runner
+        return [(v.name or "", v.scene) for v in runner.variants(scene)]
+
     def code_hash(self) -> str:
         from . import runner
         return runner.code_hash()

@@ -57,6 +57,10 @@ class DemEngine(Engine):
         from . import runner
         return [name or "" for name, _ in runner.variants(scene)]
 
+    def variant_scenes(self, scene: Scene):
+        from . import runner
+        return [(name or "", sc) for name, sc in runner.variants(scene)]
+
     def code_hash(self) -> str:
         from . import runner
         return runner.code_hash()

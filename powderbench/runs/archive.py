@@ -97,12 +97,29 @@ def currency(rec: RunRecord, expected_scene_hash: str | None = None) -> str:
                     f"{expected_scene_hash})")
         return ""
     now = provenance.scene_file_hash(rec.scene)
+    if rec.scene_file_hash is not None and rec.scene_file_hash == now:
+        return ""
+    # the run's own scene hash against the scene its variant is built from now: the same
+    # scene, whatever the file hash says (or when the run could not record it)
+    if rec.scene_hash is not None and rec.scene_hash == _variant_scene_hash(rec):
+        return ""
     if rec.scene_file_hash is None:
         return "run.json has no scene-file hash (made before run.json carried provenance)"
-    if rec.scene_file_hash != now:
-        return (f"scenes/{rec.scene}.toml changed since the run (scene hash "
-                f"{rec.scene_file_hash}; now {now})")
-    return ""
+    return (f"scenes/{rec.scene}.toml changed since the run (scene hash "
+            f"{rec.scene_file_hash}; now {now})")
+
+
+def _variant_scene_hash(rec: RunRecord) -> str | None:
+    """The scene hash of the run's variant as the shipped scene builds it now (None for a
+    run the scene does not ask for, e.g. a --set variant, or a scene that does not load)."""
+    from .. import engines
+    from ..scenes import SceneError, load_scene, scene_hash
+    try:
+        scene = load_scene(rec.scene)
+        pairs = engines.get(rec.engine).variant_scenes(scene)
+    except (SceneError, ValueError, FileNotFoundError, NotImplementedError):
+        return None
+    return next((scene_hash(s) for name, s in pairs if name == (rec.variant or "")), None)
 
 
 # ----------------------------------------------------------------------- provenance

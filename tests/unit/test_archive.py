@@ -340,3 +340,21 @@ def test_every_registered_engine_can_be_archived(tmp_path):
         _put(results, _stamped(engine=engine, code_hash=archive.current_code_hash(engine)))
     found = {p.relative_to(results).parts[1] for p in archive.runs_below(results)}
     assert found == set(engines.NAMES)
+
+
+def test_a_run_of_the_current_variant_is_current_without_a_file_hash():
+    # a run that could not record its scene file's hash (its process held an older schema
+    # while the file gained a key) is still current when its own scene hash is the hash of
+    # the variant the shipped scene builds now; any other scene hash is stale
+    from powderbench import engines
+    from powderbench.runs import RunRecord, archive
+    from powderbench.scenes import load_scene, scene_hash
+    scene = load_scene("vibrated_bed")
+    name, variant_scene = engines.get("dem").variant_scenes(scene)[0]
+    rec = RunRecord(scene="vibrated_bed", scene_hash=scene_hash(variant_scene), engine="dem",
+                    engine_version="test", level="standard",
+                    code_hash=engines.get("dem").code_hash(), variant=name, status="complete")
+    rec.scene_file_hash = None
+    assert archive.currency(rec) == ""
+    rec.scene_hash = "0000000000000000"
+    assert "no scene-file hash" in archive.currency(rec)
