@@ -109,6 +109,9 @@ def test_old_run_json_stays_readable(tmp_path):
     (tmp_path / "run.json").write_text(json.dumps(old))
     rec = RunRecord.read(tmp_path)
     assert rec.schema_version == 1 and rec.commit == "" and rec.tree_clean is None
+    # without the scene file's hash its own scene hash decides: the current scene's here
+    assert archive.currency(rec) == ""
+    rec.scene_hash = "0000000000000000"
     assert "no scene-file hash" in archive.currency(rec)
 
 
