@@ -448,9 +448,7 @@ def cmd_seeds(args: argparse.Namespace) -> int:
     if args.run:
         engine = engines.get("dem")
         for name in names:
-            scene = load_scene(name)
-            for case in engine.variants(scene):
-                one = scene if not case else _case_scene(scene, case)
+            for case, one in engine.variant_scenes(load_scene(name)):
                 for seed in seeds.EXTRA_SEEDS:
                     records = engine.run(one, args.level, options={"seed": seed},
                                          variant=seeds.variant(case, seed))
@@ -466,12 +464,6 @@ def cmd_seeds(args: argparse.Namespace) -> int:
     if shown.empty:
         print(f"no DEM case at level {args.level} has seed members yet (run with --run)")
     return 1 if failed else 0
-
-
-def _case_scene(scene, case: str):
-    """The scene of one of its sweep's cases ('<field>_<value>', as the runners name them)."""
-    from .scenes.overrides import sweep_runs
-    return next(s for name, s in sweep_runs(scene) if name == case)
 
 
 def cmd_orifice(args: argparse.Namespace) -> int:

@@ -36,11 +36,9 @@ def continuum_cells(time_dir: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     if alpha.ndim == 0:                  # a uniform field
         alpha = np.full(len(centres), float(alpha))
     z = centres[:, 2]
+    # a planar or wedge mesh is one cell deep (one z); of a 3D mesh keep the layer nearest z = 0
     z0 = z[np.argmin(np.abs(z))]
-    layer = np.abs(z - z0) <= 1e-9 + 1e-6 * np.ptp(z) if np.ptp(z) > 0 else np.ones(len(z), bool)
-    # a 3D mesh has many z layers; a planar or wedge mesh one, kept whole
-    if len(np.unique(np.round(z / max(np.ptp(z), 1e-30), 6))) <= 2:
-        layer = np.ones(len(z), bool)
+    layer = np.abs(z - z0) <= 1e-9 + 1e-6 * np.ptp(z)
     return centres[layer, 0], centres[layer, 1], alpha[layer]
 
 

@@ -137,6 +137,14 @@ def embedded_png(path) -> str:
     return "data:image/png;base64," + base64.b64encode(Path(path).read_bytes()).decode("ascii")
 
 
+def markdown_figures(figures, folder: str) -> list[str]:
+    """Markdown lines of (title, PNG) figures linked from `folder` (relative to the page)."""
+    out = []
+    for title, p in figures:
+        out += [f"### {title}", "", f"![{title}]({folder}/{Path(p).name})", ""]
+    return out
+
+
 def html_gallery(figures, heading: str = "Figures") -> str:
     """A section of (title, PNG path) pairs, the images embedded in the page."""
     items = "".join(f"<figure><img src='{embedded_png(p)}' alt='{html.escape(t)}'><figcaption>"

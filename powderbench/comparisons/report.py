@@ -19,7 +19,7 @@ from .. import engines
 from ..analytic import beverloo
 from ..paths import REPO, REPORTS, RESULTS
 from ..reporting import (compact_models, footer, html_gallery, html_page_start, html_table,
-                         length_text, made_text, markdown_table, pct, pyplot, rate_text,
+                         length_text, made_text, markdown_figures, markdown_table, pct, pyplot, rate_text,
                          seconds_text, sig, to_float as _f)
 from ..runs import read_timeseries
 from . import collect, metrics, references
@@ -482,8 +482,7 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
            " core-seconds per cell per simulated second (12 Xeon cores, 2 GHz)", "",
            "## Eq 41 (mass flow against frequency)", ""] + [f"- {x}" for x in eq41_lines] + [
            "", "## Figures", ""]
-    for title, p in figures:
-        md += [f"### {title}", "", f"![{title}](figures/{level}/{p.name})", ""]
+    md += markdown_figures(figures, f"figures/{level}")
     stability = stability_table(root, out)
     if stability is not None:
         md += ["## Stability matrix", "", _STABILITY_NOTE, "",

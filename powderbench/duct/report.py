@@ -13,8 +13,8 @@ import pandas as pd
 from .. import engines
 from ..comparisons.collect import stamp
 from ..paths import REPORTS, RESULTS, shown
-from ..reporting import (footer, html_gallery, html_page_start, html_table, markdown_table,
-                         pyplot)
+from ..reporting import (footer, html_gallery, html_page_start, html_table, markdown_figures,
+                         markdown_table, pyplot)
 from . import findings as fnd
 from .study import LEVEL, Study, load_study
 
@@ -118,8 +118,7 @@ def write_report(study: Study | None = None, root: Path = RESULTS, out: Path = R
     ]
     md = ["# powderbench duct study", "", f"_{st}_", "", cost + ".", "", "## Findings", "",
           markdown_table(table), "", "## Cases", "", markdown_table(case_rows), "", "## Figures", ""]
-    for title, p in figures:
-        md += [f"### {title}", "", f"![{title}](figures/duct/{p.name})", ""]
+    md += markdown_figures(figures, "figures/duct")
     md += ["## How the numbers are made", ""] + [f"- {m}" for m in method] + [
         "", "Regenerate: `powderbench duct-study`."]
     md_path = out / "duct.md"

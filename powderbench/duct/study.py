@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 import tomllib
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 from ..paths import REPO
@@ -44,7 +45,7 @@ class Case:
     sets: tuple[str, ...]                # merged and without the shipped values
     scene_name: str = "wavy_duct"
 
-    @property
+    @cached_property
     def scene_and_variant(self) -> tuple[Scene, str | None]:
         """The case's scene and its variant name (None: the shipped scene itself)."""
         scene = load_scene(self.scene_name)

@@ -197,7 +197,7 @@ Knob = Literal["continuum.max_courant", "continuum.max_time_step_s",
 
 
 class Ladder(_Strict):
-    """Resolution ladders of one scene (issue 8): the rungs `powderbench sweep` runs, coarse
+    """Resolution ladders of one scene: the rungs `powderbench sweep` runs, coarse
     to fine, each an ordinary level built from `base_level` with only the ladder's knob
     changed. Continuum rungs ([ladder.continuum]) refine the mesh; DEM rungs ([ladder.dem])
     undo one reduction (larger particles or a smaller fill / narrower box) step by step. A

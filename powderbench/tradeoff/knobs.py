@@ -40,20 +40,21 @@ def is_default(scene, rung) -> bool:
 
 def base_case(scene, engine: str):
     """(variant, scene) of the base level's own run the knob rungs share the set-up of:
-    the ladder's sweep value and vibration representation, as the runners name them."""
-    from ..scenes.overrides import sweep_runs
+    among the engine's variants, the one at the ladder's sweep value and vibration
+    representation."""
+    from .. import engines
+    from ..scenes.overrides import get_field
     lad = scene.ladder
-    name, case = None, scene
-    if scene.sweep is not None:
-        leaf = scene.sweep.field.rsplit(".", 1)[-1]
-        name, case = next((n, c) for n, c in sweep_runs(scene)
-                          if n == f"{leaf}_{lad.sweep_value:g}")
-    if engine == "continuum" and lad.vibration_model is not None:
-        from ..continuum.runner import variants
-        wanted = next(v for v in variants(scene) if v.vibration_model == lad.vibration_model
-                      and (name is None or v.name.startswith(name)))
-        return wanted.name, wanted.scene
-    return name, case
+
+    def matches(case) -> bool:
+        if scene.sweep is not None and not math.isclose(
+                get_field(case.model_dump(mode="json"), scene.sweep.field), lad.sweep_value):
+            return False
+        models = {m for v in case.operations.vibration for m in v.models}
+        return engine != "continuum" or lad.vibration_model is None or models == {lad.vibration_model}
+
+    name, case = next(p for p in engines.get(engine).variant_scenes(scene) if matches(p[1]))
+    return name or None, case
 
 
 def _metric(row: dict) -> tuple[str, float]:

@@ -17,7 +17,7 @@ from ..comparisons import collect
 from .. import engines
 from ..paths import REPORTS, RESULTS, shown
 from ..reporting import (footer, html_gallery, html_page_start, html_table, length_text,
-                         markdown_table, pyplot, rate_text, seconds_text, sig)
+                         markdown_figures, markdown_table, pyplot, rate_text, seconds_text, sig)
 from . import analysis, c0_transfer, closures, knobs, orifice, snapshots
 from .analysis import METRICS, SceneTradeoff
 from .sweep import TRADEOFF_SCENES
@@ -412,8 +412,7 @@ def write_report(scenes=TRADEOFF_SCENES, root: Path = RESULTS, out: Path = REPOR
           "## Cost scaling", "", f"_{stamp}_", "", markdown_table(fr) if len(fr) else "no fits", "",
           "## DEM at the real particle size against the continuum", "", f"_{stamp}_", "",
           markdown_table(pr) if len(pr) else "no runs", "", "## Figures", ""]
-    for title, p in figures:
-        md += [f"### {title}", "", f"![{title}](tradeoff_figures/{p.name})", ""]
+    md += markdown_figures(figures, "tradeoff_figures")
     md += ["## How the numbers are made", ""] + [f"- {n}" for n in notes] + [
         "", "Regenerate: `make tradeoff` (runs missing rungs) or `powderbench tradeoff --report-only`."]
     md_path = out / "tradeoff.md"

@@ -13,18 +13,7 @@ from powderbench.scenes.loading import load_scene
 from powderbench.scenes.overrides import apply_overrides
 from powderbench.scenes.schema import ContinuumLevel, DemLevel, Level
 from powderbench.stress.matrix import CASES
-
-
-def problems_of(data):
-    with pytest.raises(SceneError) as info:
-        parse_scene(data)
-    return info.value.problems
-
-
-def only_problem(data):
-    problems = problems_of(data)
-    assert len(problems) == 1, [str(p) for p in problems]
-    return problems[0]
+from scene_problems import only_problem
 
 
 @pytest.mark.parametrize("key,value,allowed,unit", [

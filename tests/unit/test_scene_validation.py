@@ -3,22 +3,11 @@ naming the field, the value, the allowed range and the unit (issue 2)."""
 import pytest
 
 from powderbench.cli import main
-from powderbench.scenes import SceneError, parse_scene, shipped_scenes
+from powderbench.scenes import parse_scene, shipped_scenes
 from powderbench.scenes.loading import load_scene
+from scene_problems import only_problem, problems_of
 
 SHIPPED = [p.stem for p in shipped_scenes()]
-
-
-def problems_of(data):
-    with pytest.raises(SceneError) as info:
-        parse_scene(data)
-    return info.value.problems
-
-
-def only_problem(data):
-    problems = problems_of(data)
-    assert len(problems) == 1, [str(p) for p in problems]
-    return problems[0]
 
 
 def test_every_case_of_targets_md_is_shipped():
