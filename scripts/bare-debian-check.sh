@@ -4,7 +4,8 @@
 # only, as a fresh clone has them), installs only `make` there, then runs `make setup`
 # and `make test` inside it and prints the time of each and the suite's pass line.
 #
-# Needs: root, debootstrap, network to the Debian mirror and PyPI, about 6 GB of disk
+# Needs: root, debootstrap, network to the Debian mirror and PyPI (the host's extra CA
+# certificates and /etc/pip.conf are copied in, for registries behind a proxy), about 6 GB of disk
 # and, on 2 cores, about 10 min for the set-up and 15 min for the suite.
 #   scripts/bare-debian-check.sh [ROOT_DIR]      (default: a fresh folder below /tmp)
 set -euo pipefail
@@ -27,6 +28,14 @@ deb $MIRROR bookworm-updates main
 deb http://deb.debian.org/debian-security bookworm-security main
 EOF
 cp /etc/resolv.conf "$ROOT/etc/resolv.conf"
+# this machine's network trust: where the registries are reached through a proxy with its
+# own certificate authority, the root needs it too (ca-certificates, installed by
+# `make setup`, adds it to the root's bundle); pip's site configuration likewise
+if compgen -G "/usr/local/share/ca-certificates/*.crt" >/dev/null; then
+  mkdir -p "$ROOT/usr/local/share/ca-certificates"
+  cp /usr/local/share/ca-certificates/*.crt "$ROOT/usr/local/share/ca-certificates/"
+fi
+[ -f /etc/pip.conf ] && cp /etc/pip.conf "$ROOT/etc/pip.conf"
 
 # the checkout as a clone has it: tracked files only, no build, no venv, no results
 rm -rf "$ROOT/pb" && mkdir -p "$ROOT/pb"
@@ -40,6 +49,8 @@ trap cleanup EXIT
 
 inside() { chroot "$ROOT" /usr/bin/env -i HOME=/root PATH=/usr/sbin:/usr/bin:/sbin:/bin LANG=C.UTF-8 bash -c "$1"; }
 inside "apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq make >/dev/null"
+# a root reused from an earlier check already has ca-certificates: refresh its bundle
+inside "command -v update-ca-certificates >/dev/null && update-ca-certificates >/dev/null || true"
 t1=$(date +%s)
 echo "bare-debian-check: root ready with make only in $((t1 - t0)) s"
 
