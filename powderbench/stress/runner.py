@@ -54,7 +54,7 @@ class Observed:
     code_hash: str = ""
     run_dirs: list[str] = field(default_factory=list)
     bed_speed_m_s: float | None = None   # "rests" cases: the settled bed's largest speed
-    reached: float | None = None         # the stressed quantity as reached (stress/reach.py)
+    reached: dict | None = None          # the stressed quantities as reached (stress/reach.py)
     reach_text: str = ""
     known: str = ""                      # the case's known miss (matrix.Case.known)
 
@@ -201,12 +201,8 @@ def run_case(case: Case, force: bool = False, root: Path = STRESS_ROOT) -> Obser
         obs.bed_speed_m_s = _bed_speed(directory, records, alpha_floor)
     obs.met, obs.why = matches(case.expect, obs.observed, obs.message, obs.warnings,
                                obs.bed_speed_m_s)
-    if case.reaches is not None and obs.observed == "completes":
-        from . import reach
-        obs.reached = reach.reached(case.reaches, _case_dirs(directory, records), records, scene)
-        ok, obs.reach_text = reach.verdict(case.reaches, obs.reached)
-        if not ok:
-            obs.met, obs.why = False, obs.reach_text
+    if case.reaches and obs.observed == "completes":
+        _judge_reach(obs, case, _run_dirs(directory, records), records, scene)
     obs.known = case.known
     _mark(directory, case)
     obs.write(directory)
@@ -241,10 +237,30 @@ def _from_records(base: dict, records: list[RunRecord], alpha_max: float) -> Obs
                               if r.extra.get("run_dir")])
 
 
+def _judge_reach(obs: Observed, case: Case, run_dirs: list[Path], records: list[RunRecord],
+                 scene) -> None:
+    """Every stressed quantity of the case as reached; the first one missed fails it."""
+    from . import reach
+    obs.reached, texts = {}, []
+    for want in case.reaches:
+        value = reach.reached(want, run_dirs, records, scene)
+        ok, text = reach.verdict(want, value)
+        obs.reached[want.quantity] = value
+        texts.append(text)
+        if not ok and obs.met:
+            obs.met, obs.why = False, text
+    obs.reach_text = "; ".join(texts)
+
+
+def _run_dirs(directory: Path, records: list[RunRecord]) -> list[Path]:
+    """The run folders of a case's runs, under the case's results root."""
+    runs = [directory / r.scene / r.engine / r.level / (r.variant or "") for r in records]
+    return [d for d in runs if d.is_dir()]
+
+
 def _case_dirs(directory: Path, records: list[RunRecord]) -> list[Path]:
-    """The continuum case folders of a case's runs, under the case's results root."""
-    cases = [directory / r.scene / r.engine / r.level / (r.variant or "") / "case" for r in records]
-    return [c for c in cases if c.is_dir()]
+    """The continuum case folders of a case's runs."""
+    return [d / "case" for d in _run_dirs(directory, records) if (d / "case").is_dir()]
 
 
 def _bed_speed(directory: Path, records: list[RunRecord], alpha_floor: float) -> float | None:

@@ -162,21 +162,99 @@ def test_the_known_note_is_not_part_of_a_case_hash():
 # ------------------------------------------------------------ the stressed quantity
 def test_the_stressed_quantity_is_read_from_the_solver_log_and_judged(tmp_path):
     from powderbench.stress import reach
-    case = tmp_path / "case"
-    case.mkdir()
-    (case / "log.twoPhaseEulerFoam").write_text(
+    run = tmp_path / "run"
+    (run / "case").mkdir(parents=True)
+    (run / "case" / "log.twoPhaseEulerFoam").write_text(
         "Courant Number mean: 0.01 max: 0.12\nTime = 1e-4\nCourant Number mean: 0.02 max: 0.31\n")
     want = reach.Reach("courant_max", 0.9, "the maxDeltaT cap binds first")
-    value = reach.reached(want, [case], [], None)
+    value = reach.reached(want, [run], [], None)
     assert value == 0.31
     ok, text = reach.verdict(want, value)
-    assert not ok and text == ("did not reach courant_max 0.9 (reached 0.31): the maxDeltaT "
+    assert not ok and text == ("did not reach courant_max >= 0.9 (reached 0.31): the maxDeltaT "
                                "cap binds first")
     assert reach.verdict(reach.Reach("courant_max", 0.3), value)[0]
     assert not reach.verdict(want, math.nan)[0]          # nothing logged is not reached
 
 
-def test_cases_that_name_an_extreme_state_the_value_to_reach():
-    named = {c.id: c.reaches for c in matrix.CASES if c.reaches is not None}
-    assert named["c_courant_4x"].quantity == "courant_max"
-    assert named["c_alpha_at_max"].at_least > 0.619
+def test_a_reach_needs_a_known_quantity_and_one_bound():
+    from powderbench.stress.reach import Reach
+    with pytest.raises(ValueError, match="allowed"):
+        Reach("speed", 1.0)
+    with pytest.raises(ValueError, match="at_least or at_most"):
+        Reach("gap_diameters")
+    with pytest.raises(ValueError, match="at_least or at_most"):
+        Reach("gap_diameters", 1.0, at_most=3.0)
+
+
+def test_drain_relaxation_and_upper_bounds_are_judged_on_the_worst_run(tmp_path):
+    import pandas as pd
+    from powderbench.scenes import load_scene
+    from powderbench.stress import reach
+    runs = []
+    for i, m_end in enumerate((0.85, 0.75)):     # 15% and 25% of the fill left the domain
+        d = tmp_path / f"run{i}"
+        d.mkdir()
+        pd.DataFrame({"t_s": [0.0, 0.1], "mass_in_domain_kg": [1.0, m_end]}).to_csv(
+            d / "timeseries.csv", index=False)
+        runs.append(d)
+    drain = reach.Reach("drained_fraction", 0.2)
+    value = reach.reached(drain, runs, [], None)
+    assert value == pytest.approx(0.15)              # the smaller of the two
+    assert not reach.verdict(drain, value)[0]
+    assert reach.verdict(drain, reach.reached(drain, runs[1:], [], None))[0]
+    # 1 s over a 18.3 mm fill: sqrt(2 x 0.0183 / 9.81) = 0.0611 s, 16.4 free-fall times
+    bed = load_scene("vibrated_bed")
+    rec = _continuum_record()
+    rec.simulated_s = 1.0
+    rec.extra.update(fill_top_m=0.0183, fill_bottom_m=0.0)
+    relax = reach.reached(reach.Reach("relaxation_times", 10.0), [], [rec], bed)
+    assert relax == pytest.approx(1.0 / (2 * 0.0183 / 9.81) ** 0.5, rel=1e-3)
+    # an upper bound takes the largest: a 1 mm gap over 0.34 mm particles is 2.94 d
+    duct = load_scene("wavy_duct")
+    recs = [_continuum_record(), _continuum_record()]
+    for r, d in zip(recs, (3.4e-4, 5e-4)):
+        r.engine, r.extra = "dem", {"dem": {"diameter_m": d}}
+    gap = reach.Reach("gap_diameters", at_most=3.0)
+    assert reach.reached(gap, [], recs, duct) == pytest.approx(1e-3 / 3.4e-4)
+    ok, text = reach.verdict(gap, reach.reached(gap, [], recs, duct))
+    assert ok and "<= 3" in text
+    assert not reach.verdict(gap, 3.2)[0]
+
+
+def test_the_fill_speed_is_read_from_liggghts_thermo_output(tmp_path):
+    from powderbench.stress import reach
+    run = tmp_path / "run"
+    run.mkdir()
+    # the blast of an overlapping insertion: 0.494 J in 0.02 kg is sqrt(2 x 0.494 / 0.02) = 7.03 m/s
+    (run / "log.fill.txt").write_text(
+        "    Step    Atoms         KinEng            CPU       tscheck[       tscheck[ \n"
+        "       0        0              0              0              0              0 \n"
+        "INFO: Particle insertion ins: inserted 566 particle templates (mass 2.000409e-02) at step 1\n"
+        " - a total of 566 particle templates (mass 2.000409e-02) inserted so far.\n"
+        "     137      566     0.49368969     0.11106992            0.2     0.10767103 \n"
+        "     274      566     0.16369279     0.17916825            0.2    0.098465366 \n"
+        "Loop time of 0.207446 on 1 procs for 959 steps with 566 atoms\n")
+    speed = reach.reached(reach.Reach("fill_speed_m_s", 0.485), [run], [], None)
+    assert speed == pytest.approx((2 * 0.49368969 / 2.000409e-02) ** 0.5, rel=1e-6)
+
+
+def test_every_case_that_runs_states_what_it_must_reach():
+    runs = [c for c in matrix.CASES if c.expect.outcome in ("completes", "warns", "rests")]
+    assert len(matrix.CASES) >= 30
+    missing = [c.id for c in runs if not c.reaches]
+    assert not missing, f"cases that run without a stressed quantity: {missing}"
+    named = {c.id: {r.quantity: r for r in c.reaches} for c in matrix.CASES}
+    assert named["c_courant_4x"]["courant_max"].at_least == 0.9
+    assert named["c_alpha_at_max"]["alpha_max"].at_least > 0.619
+    # every discharge is judged on 20% of its fill having left, or on a stated number of
+    # relaxation times where it may not drain (an arrested or jamming powder)
+    from powderbench.scenes import load_scene
+    for c in runs:
+        if "stop_at_mass_fraction" in " ".join(c.overrides):
+            assert "drained_fraction" in named[c.id], c.id
+        if "discharge" in load_scene(c.scene).measure:
+            assert {"drained_fraction", "relaxation_times", "simulated_s",
+                    "precession_turn_deg"} & set(named[c.id]), c.id
+    for c in runs:
+        vibrated = any("frequency_Hz" in o for o in c.overrides)
+        assert not vibrated or "vibration_periods" in named[c.id], c.id
