@@ -79,6 +79,25 @@ class Engine:
             variant: str | None = None, options: dict | None = None) -> list[RunRecord]:
         raise NotImplementedError
 
+    def note_how_to_open(self, records: list[RunRecord]) -> list[RunRecord]:
+        """Write README.txt into each run's folder: the ParaView command that opens it
+        (files relative to the folder) and the `powderbench view` line that opens both
+        engines' runs of the scene side by side. Returns the records."""
+        from .runs.record import run_dir
+        for r in records:
+            d = run_dir(r.scene, self.name, r.level, r.variant or None)
+            files = self.viewer_files(d) if d.is_dir() else []
+            if not files:
+                continue
+            variant = f" --variant {r.variant}" if r.variant else ""
+            (d / "README.txt").write_text(
+                f"{r.scene} / {self.name} / {r.level}{' / ' + r.variant if r.variant else ''}: "
+                f"status {r.status}\n\nOpen in ParaView, from this folder:\n  paraview "
+                + " ".join(str(f.relative_to(d)) for f in files)
+                + f"\n\nBoth engines' runs side by side: powderbench view {r.scene} --level "
+                f"{r.level}{variant}\n(this engine's only: add --engine {self.name})\n")
+        return records
+
     def variants(self, scene: Scene) -> list[str]:
         """The runs a scene asks of the engine, by the folder names its runner writes
         ('' for the scene itself)."""

@@ -1,6 +1,7 @@
 """Pictures of the powder itself, for the report: a continuum case's solids fraction
 (alpha.particles over the mesh) at its first, middle and last written time, and DEM
-particles (coloured by speed) at a run's first and last VTK frame. The engines call these
+particles (coloured by speed) at a run's first, middle and last VTK frame, and for a
+vibrated bed the continuum's alpha = 0.1 surface over the particles. The engines call these
 (Engine.picture); they draw what a run left in its results folder, so an archived run,
 which keeps only timeseries.csv and run.json, has no picture."""
 from __future__ import annotations
@@ -144,9 +145,61 @@ def particles_figure(run_dir: Path, title: str, out: Path) -> Path | None:
     return _save(plt, fig, axes, image, "particle speed (m/s)", title, out)
 
 
-def _panels(n: int):
+def frame_time_s(frame: Path, step0: int, dt_s: float) -> float:
+    """A DEM frame's simulated time: its step counted from the end of the fill."""
+    return (int(frame.stem.rsplit("_", 1)[-1]) - step0) * dt_s
+
+
+def surface_over_particles(case: Path, run_dir: Path, step0: int, dt_s: float, title: str,
+                           out: Path, alpha: float = 0.1) -> Path | None:
+    """The DEM particles at their run's first, middle and last frame, and over them the
+    continuum's alpha = `alpha` surface at the written time nearest each frame: where the
+    two engines put the top of a vibrated bed. The continuum's time folders must hold their
+    cell centres C (ContinuumEngine.cell_centres)."""
+    frames, times = dem_frames(run_dir), written_times(case)
+    if len(frames) < 2 or len(times) < 2:
+        return None
+    picks = [frames[0], frames[len(frames) // 2], frames[-1]]
+    plt, fig, axes = _panels(len(picks), height_in=3.0)
+    extent = None
+    for ax, f in zip(axes, picks):
+        d = read_vtk_frame(f)
+        p = 1e3 * d["points"]
+        t = frame_time_s(f, step0, dt_s)
+        tdir = min(times, key=lambda x: abs(float(x.name) - t))
+        x, y, a = continuum_cells(tdir)
+        x_mm, y_mm = 1e3 * x, 1e3 * y
+        # a window on the bed's top: twice the height of the densest of the two beds,
+        # twice that wide, about the box's middle
+        if extent is None:
+            top = max(np.percentile(p[:, 1], 99) if len(p) else 0.0,
+                      y_mm[a > alpha].max() if (a > alpha).any() else 0.0)
+            extent = 2.0 * max(top - y_mm.min(), 1e-12)
+            middle = 0.5 * (x_mm.min() + x_mm.max())
+            window = (max(x_mm.min(), middle - extent), min(x_mm.max(), middle + extent))
+        ax.set_aspect("equal")
+        ax.set_xlim(*window)
+        ax.set_ylim(y_mm.min(), y_mm.min() + extent)
+        diameter = 2e3 * float(np.median(d["radius"])) if "radius" in d and len(p) else extent / 100
+        ax.scatter(p[:, 0], p[:, 1], s=_marker_area(ax, diameter, window[1] - window[0]), color="0.45",
+                   linewidths=0, label="DEM particles")
+        if a.min() < alpha < a.max():
+            ax.tricontour(_triangulation(x_mm, y_mm), a, levels=[alpha], colors="tab:red",
+                          linewidths=1.6)
+        ax.plot([], [], color="tab:red", label=f"continuum alpha = {alpha:g}")
+        ax.set_title(f"DEM t = {t:.3g} s, continuum t = {float(tdir.name):.3g} s", fontsize=9)
+        ax.set_xlabel("x (mm)")
+    axes[0].set_ylabel("y (mm)")
+    axes[0].legend(loc="upper right", fontsize=8)
+    fig.suptitle(title)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def _panels(n: int, height_in: float = 4.6):
     plt = pyplot()
-    fig, axes = plt.subplots(1, n, figsize=(3.7 * n, 4.6), sharex=True, sharey=True)
+    fig, axes = plt.subplots(1, n, figsize=(3.7 * n, height_in), sharex=True, sharey=True)
     return plt, fig, list(axes)
 
 

@@ -411,6 +411,10 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
                                figs_dir / f"{scene_name}_{engine.name}_picture.png")
             if p:
                 figures.append((title, p))
+        if "bed_height" in scene.measure:
+            p = surface_figure(scene_name, scene, root, level, figs_dir)
+            if p:
+                figures.append((f"{scene_name}: continuum alpha = 0.1 over the DEM particles", p))
     all_levels = {lv: (frame if lv == level else collect.summary_frame(lv, scenes, root))
                   for lv in sorted(set(collect.levels_present(root)) | {level},
                                    key=lambda x: {"smoke": 0, "standard": 1, "fine": 2}.get(x, 9))}
@@ -523,3 +527,37 @@ def write_report(level: str, scenes: list[str] | None = None, job_failures: dict
     html_path = out / f"report-{level}.html"
     html_path.write_text("\n".join(h) + "\n")
     return [html_path, md_path, csv]
+
+
+def surface_figure(scene_name: str, scene, root: Path, level: str, figs_dir: Path) -> Path | None:
+    """A vibrated bed's top in both engines: the continuum's alpha = 0.1 surface over the
+    DEM's particles, at the first frequency both ran (the continuum's wall-heat-flux
+    representation where it ran, the paper's)."""
+    from ..pictures import surface_over_particles, written_times
+    from ..runs.record import RunRecord
+    continuum = engines.get("continuum")
+    for dem_variant in engines.get("dem").variants(scene) or [""]:
+        dem_dir = root / scene_name / "dem" / level / dem_variant
+        ours = sorted((v for v in continuum.variants(scene)
+                       if v == dem_variant or v.startswith(f"{dem_variant}_")),
+                      key=lambda v: "wall_heat_flux" not in v)
+        cases = [root / scene_name / "continuum" / level / v / "case" for v in ours]
+        cases = [c for c in cases if c.is_dir()]
+        if not cases or not (dem_dir / "run.json").exists():
+            continue
+        rec = RunRecord.read(dem_dir)
+        step0 = (rec.extra.get("fill") or {}).get("step0")
+        dt = (rec.extra.get("dem") or {}).get("time_step_s")
+        if step0 is None or not dt:
+            continue
+        try:
+            continuum.cell_centres(cases[0], written_times(cases[0]))
+        except (RuntimeError, OSError) as err:      # no picture is no failure
+            print(f"no surface picture of {scene_name}: {err}")
+            return None
+        return surface_over_particles(
+            cases[0], dem_dir, int(step0), float(dt),
+            f"{scene_name} ({dem_variant or level}): continuum ({cases[0].parent.name}) "
+            "alpha = 0.1 over the DEM particles", figs_dir / f"{scene_name}_surface_picture.png")
+    return None
+

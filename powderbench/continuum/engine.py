@@ -39,7 +39,8 @@ class ContinuumEngine(Engine):
             raise self.RefusedScene(f"options {', '.join(sorted(options))}: the continuum "
                                     "engine takes none (set the scene's fields with --set)")
         try:
-            return runner.run_scene(scene, level, np_ranks, force=force, variant=variant)
+            return self.note_how_to_open(runner.run_scene(scene, level, np_ranks, force=force,
+                                                          variant=variant))
         except (self.RefusedScene, KeyboardInterrupt):
             raise
         except Exception as err:    # noqa: BLE001 - the runner's own code failed after the solver
@@ -117,14 +118,20 @@ class ContinuumEngine(Engine):
         foam = run_dir / "case" / "case.foam"
         return [foam] if foam.exists() else []
 
+    @staticmethod
+    def cell_centres(case: Path, time_dirs: list[Path]) -> None:
+        """Write the cell centres C into each time folder lacking them (the pictures read
+        them beside alpha.particles)."""
+        from .foam import run_utility
+        for time_dir in time_dirs:
+            if not (time_dir / "C").exists():
+                run_utility(["postProcess", "-func", "writeCellCentres", "-time", time_dir.name],
+                            case, "writeCellCentres.picture")
+
     def picture(self, run_dir: Path, scene: Scene, title: str, out: Path) -> Path | None:
         from ..pictures import continuum_figure, picked_times
-        from .foam import run_utility
         try:
-            for time_dir in picked_times(run_dir / "case"):
-                if not (time_dir / "C").exists():
-                    run_utility(["postProcess", "-func", "writeCellCentres", "-time", time_dir.name],
-                                run_dir / "case", "writeCellCentres.picture")
+            self.cell_centres(run_dir / "case", picked_times(run_dir / "case"))
             return continuum_figure(run_dir / "case", f"{title}: solids fraction",
                                     scene.powder.alpha_max, scene.geometry.kind == "conical_funnel", out)
         except (RuntimeError, OSError, ValueError) as err:    # no picture is no failure

@@ -50,8 +50,8 @@ class DemEngine(Engine):
                                     f"{', '.join(sorted(fields))}")
         dem_options = DemOptions(**opts)
         from . import runner
-        return runner.run_scene(scene, level, np_ranks, force=force, variant=variant,
-                                options=dem_options)
+        return self.note_how_to_open(runner.run_scene(scene, level, np_ranks, force=force,
+                                                      variant=variant, options=dem_options))
 
     def variants(self, scene: Scene) -> list[str]:
         from . import runner

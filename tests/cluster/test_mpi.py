@@ -168,3 +168,8 @@ def test_view_prints_the_paraview_command(parallel_root):
     assert view.returncode == 0, view.stderr
     assert view.stdout.startswith("paraview ") and "case.foam" in view.stdout
     assert "particles_..vtk" in view.stdout and "walls.stl" in view.stdout and "plug.stl" not in view.stdout
+    # each run folder says how to open it, with paths relative to the folder
+    for engine, wanted in (("continuum", "case/case.foam"), ("dem", "dumps/particles_..vtk")):
+        note = (parallel_root / SCENE / engine / "smoke" / "README.txt").read_text()
+        assert wanted in note.split("paraview ", 1)[1].splitlines()[0], note
+        assert f"powderbench view {SCENE} --level smoke" in note

@@ -26,7 +26,8 @@ def test_report_files_and_stamp(written):
     assert "figures/smoke/cost_vs_error.png" in md
     pngs = {p.name for p in (out / "figures" / "smoke").glob("*.png")}
     assert {"cost_vs_error.png", "bed_height_vibrated_bed.png", "mass_conical_hopper.png",
-            "mass_slot_hopper.png", "mass_hall_in625.png"} <= pngs
+            "mass_slot_hopper.png", "mass_hall_in625.png",
+            "vibrated_bed_surface_picture.png"} <= pngs     # alpha = 0.1 over the particles
     assert all((out / "figures" / "smoke" / p).stat().st_size > 10_000 for p in pngs)
 
 

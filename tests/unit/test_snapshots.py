@@ -60,3 +60,40 @@ def test_orifice_window_holds_the_opening(name):
     half = g.passage_m() / (1 if name == "conical_hopper" else 2)
     assert x0 <= 0 < half < x1
     assert y0 < g.outlet_height_m() < y1
+
+
+# ------------------------------------------- the vibrated bed's top in both engines
+def _vtk_frame(path, points, radius):
+    n = len(points)
+    coords = " ".join(f"{c:g}" for p in points for c in p)
+    path.write_text(f"# vtk DataFile Version 2.0\nx\nASCII\nDATASET POLYDATA\nPOINTS {n} float\n"
+                    f"{coords}\nPOINT_DATA {n}\nFIELD FieldData 1\nradius 1 {n} float\n"
+                    + " ".join([f"{radius:g}"] * n) + "\n")
+
+
+def test_the_surface_is_drawn_over_the_frames_at_the_nearest_written_time(tmp_path, monkeypatch):
+    from powderbench import pictures
+    case, run = tmp_path / "case", tmp_path / "dem"
+    (run / "dumps").mkdir(parents=True)
+    for t in ("0", "0.3", "0.6"):
+        (case / t).mkdir(parents=True)
+        (case / t / "alpha.particles").write_text("")
+    # frames at steps 1000 + 30000 k with dt 1e-5 s after a fill that ended at step 1000:
+    # t = 0, 0.3 and 0.6 s
+    rng = np.random.default_rng(1)
+    for k in range(3):
+        pts = np.column_stack([rng.uniform(-0.05, 0.05, 200), rng.uniform(0, 0.02, 200),
+                               np.zeros(200)])
+        _vtk_frame(run / "dumps" / f"particles_{1000 + 30000 * k}.vtk", pts, 8.75e-4)
+    assert pictures.frame_time_s(run / "dumps" / "particles_31000.vtk", 1000, 1e-5) == \
+        pytest.approx(0.3)
+    asked = []
+    gx, gy = np.meshgrid(np.linspace(-0.05, 0.05, 21), np.linspace(0.001, 0.039, 20))
+
+    def cells(tdir):       # a bed 20 mm deep: alpha 0.55 below, 0 above
+        asked.append(tdir.name)
+        return gx.ravel(), gy.ravel(), np.where(gy.ravel() < 0.02, 0.55, 0.0)
+    monkeypatch.setattr(pictures, "continuum_cells", cells)
+    out = pictures.surface_over_particles(case, run, 1000, 1e-5, "bed", tmp_path / "s.png")
+    assert out and out.stat().st_size > 10_000
+    assert asked == ["0", "0.3", "0.6"]          # each frame with its own time
