@@ -108,11 +108,14 @@ def knob_frame(scene_names, root: Path = RESULTS) -> pd.DataFrame:
 
 def ranking(frame: pd.DataFrame, tolerance: float) -> pd.DataFrame:
     """Per scene, engine and knob: the setting with the largest speed-up over the default
-    whose error against the knob's converged rung is within `tolerance`."""
+    whose error against the knob's converged rung is within `tolerance`; a knob with no
+    measured rung besides its default is left out."""
     rows = []
     if frame.empty:
         return pd.DataFrame(rows)
     for (scene, engine, knob), g in frame.groupby(["scene", "engine", "knob"]):
+        if g.metric_value.notna().sum() < 2:    # only the default measured: nothing to rank
+            continue
         fine = g[(g.error.abs() <= tolerance) & g.speed_up.notna()]
         if fine.empty:
             continue

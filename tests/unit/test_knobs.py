@@ -53,3 +53,5 @@ def test_error_speed_up_and_ranking(tmp_path):
     assert best5.knob == "continuum.max_courant" and best5.value == 0.6 and math.isclose(best5.speed_up, 2.0)
     best1 = knobs.ranking(frame, 0.0100001)
     assert best1[best1.knob == "continuum.max_courant"].iloc[0].value == 0.3
+    # the other knobs share the default run only: nothing measured to rank them by
+    assert set(knobs.ranking(frame, 0.05).knob) == {"continuum.max_courant"}
