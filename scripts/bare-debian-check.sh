@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Proves that `make setup` and `make test` work on a bare Debian 12: builds a minimal
-# bookworm root with debootstrap (variant minbase), copies the checkout in (tracked files
+# bookworm root with debootstrap (variant minbase), clones the checkout in (tracked files
 # only, as a fresh clone has them), installs only `make` there, then runs `make setup`
 # and `make test` inside it and prints the time of each and the suite's pass line.
 #
@@ -37,14 +37,17 @@ if compgen -G "/usr/local/share/ca-certificates/*.crt" >/dev/null; then
 fi
 [ -f /etc/pip.conf ] && cp /etc/pip.conf "$ROOT/etc/pip.conf"
 
-# the checkout as a clone has it: tracked files only, no build, no venv, no results
-rm -rf "$ROOT/pb" && mkdir -p "$ROOT/pb"
-git -C "$REPO" archive HEAD | tar -x -C "$ROOT/pb"
+# the checkout as a fresh clone has it (the runs' provenance reads its commit): tracked
+# files only, no build, no venv, no results
+rm -rf "$ROOT/pb"
+git clone -q "$REPO" "$ROOT/pb"
 
-for fs in proc sys dev dev/pts; do
-  mountpoint -q "$ROOT/$fs" || mount --bind "/$fs" "$ROOT/$fs"
+# /sys and /dev with what is mounted below them (slurmd needs /sys/fs/cgroup, MPI /dev/shm)
+mountpoint -q "$ROOT/proc" || mount --bind /proc "$ROOT/proc"
+for fs in sys dev; do
+  mountpoint -q "$ROOT/$fs" || { mount --rbind "/$fs" "$ROOT/$fs" && mount --make-rslave "$ROOT/$fs"; }
 done
-cleanup() { for fs in dev/pts dev sys proc; do umount -l "$ROOT/$fs" 2>/dev/null || true; done; }
+cleanup() { for fs in dev sys proc; do umount -R -l "$ROOT/$fs" 2>/dev/null || true; done; }
 trap cleanup EXIT
 
 inside() { chroot "$ROOT" /usr/bin/env -i HOME=/root PATH=/usr/sbin:/usr/bin:/sbin:/bin LANG=C.UTF-8 bash -c "$1"; }

@@ -60,6 +60,22 @@ CONF
 
 running() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
 
+stop_all() {
+  for d in slurmd slurmctld slurmdbd mysql; do
+    if running "$DIR/$d.pid"; then kill "$(cat "$DIR/$d.pid")"; fi
+  done
+}
+
+# a daemon that does not start: say which, show its log, and stop the others started
+fail() {
+  say "$1 did not start; logs in $DIR/log"
+  for f in "$DIR/log/"*.log "$DIR/log/mysql.err"; do
+    [ -f "$f" ] && { echo "== $f" >&2; tail -n 5 "$f" >&2; }
+  done
+  stop_all
+  exit 1
+}
+
 have_accounting() { command -v slurmdbd >/dev/null && command -v mariadbd >/dev/null; }
 
 start_accounting() {
@@ -74,6 +90,7 @@ start_accounting() {
       --bind-address=127.0.0.1 --user=root --skip-grant-tables --pid-file="$DIR/mysql.pid" \
       --log-error="$DIR/log/mysql.err" >/dev/null 2>&1 &
     for _ in $(seq 1 60); do [ -S "$DIR/mysql.sock" ] && break; sleep 0.5; done
+    [ -S "$DIR/mysql.sock" ] || fail mariadbd
   fi
   cat > "$DIR/slurmdbd.conf" <<DBD
 AuthType=auth/munge
@@ -89,7 +106,7 @@ StorageUser=root
 StorageLoc=slurm_acct_db
 DBD
   chmod 600 "$DIR/slurmdbd.conf"
-  running "$DIR/slurmdbd.pid" || slurmdbd
+  running "$DIR/slurmdbd.pid" || slurmdbd || fail slurmdbd
   for _ in $(seq 1 60); do
     sacctmgr -n list cluster >/dev/null 2>&1 && break; sleep 0.5
   done
@@ -117,19 +134,17 @@ case "$cmd" in
     write_conf
     start_munge
     [ "$ACCOUNTING" = accounting_storage/none ] || start_accounting
-    running "$DIR/slurmctld.pid" || slurmctld
-    running "$DIR/slurmd.pid" || slurmd
+    running "$DIR/slurmctld.pid" || slurmctld || fail slurmctld
+    running "$DIR/slurmd.pid" || slurmd || fail slurmd
     for _ in $(seq 1 60); do
       state=$(sinfo -h -o %T 2>/dev/null | head -1 || true)
       case "$state" in idle|mixed|allocated) say "node $HOST $state"; echo "export SLURM_CONF=$CONF"; exit 0;; esac
       sleep 0.5
     done
-    say "the node did not come up; logs in $DIR/log"; tail -5 "$DIR/log/"*.log >&2 || true; exit 1
+    fail "the node $HOST"
     ;;
   stop)
-    for d in slurmd slurmctld slurmdbd mysql; do
-      if running "$DIR/$d.pid"; then kill "$(cat "$DIR/$d.pid")"; fi
-    done
+    stop_all
     say "stopped"
     ;;
   status)

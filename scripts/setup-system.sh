@@ -9,8 +9,9 @@ SRC_DIR=${POWDERBENCH_THIRD_PARTY:-$(cd "$(dirname "$0")/.." && pwd)/third_party
 # has neither (the packaged OpenFOAM does not pull a compiler in)
 # Slurm (22.05), munge, slurmdbd and MariaDB (its job accounting, so that sacct answers):
 # `--executor slurm` and its tests on a single-node Slurm (scripts/local-slurm.sh);
-# chromium: the tests open the HTML reports in a real browser
-packages=(openfoam libopenfoam liggghts openmpi-bin bzip2 dpkg-dev g++ make
+# chromium: the tests open the HTML reports in a real browser; git: every run records
+# the commit it ran (run.json provenance)
+packages=(openfoam libopenfoam liggghts openmpi-bin bzip2 dpkg-dev g++ make git
           slurmctld slurmd slurm-client munge slurmdbd mariadb-server chromium)
 
 missing=()

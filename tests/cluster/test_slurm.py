@@ -32,6 +32,8 @@ def cluster(tmp_path_factory):
     folder = tmp_path_factory.mktemp("slurm")
     start = subprocess.run(["bash", str(SCRIPT), "start", str(folder)], capture_output=True,
                            text=True, timeout=120)
+    if start.returncode != 0:      # leave no daemon of a half-started cluster behind
+        subprocess.run(["bash", str(SCRIPT), "stop", str(folder)], capture_output=True, timeout=60)
     assert start.returncode == 0, start.stderr
     env = dict(os.environ, SLURM_CONF=str(folder / "slurm.conf"))
     yield env
