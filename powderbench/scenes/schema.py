@@ -122,8 +122,10 @@ class ContinuumLevel(_Strict):
     theta_gradient_dilute_alpha: float = quantity(
         "1", "solids fraction below which the -P grad(Theta) force fades out "
         "(to 0 at half of it)", default=0.1, gt=0, lt=0.5)
+    # above 0.6 the mass balance fails: the Hall funnel (5 g, to 20% drained) loses 1.0e-3
+    # of its mass at 0.75 and 3.9e-2 at 1.0, against 4e-5 at 0.3-0.6 (c_courant_at_limit)
     max_courant: float = quantity("1", "largest Courant number of the adaptive time step "
-                                  "(controlDict maxCo)", default=0.3, gt=0, le=5)
+                                  "(controlDict maxCo)", default=0.3, gt=0, le=0.6)
     max_time_step_s: float = positive(
         "s", "time step cap without vibration (controlDict maxDeltaT); with vibration the "
         "cap is also at most 1/(48 f)", default=2e-4)

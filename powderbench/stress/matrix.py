@@ -181,19 +181,27 @@ CASES: tuple[Case, ...] = (
          "5 mm beads in the conical hopper (24 mm orifice, 4 mm cells), drained 20%",
          Expect("completes"), ("powder.mean_diameter_m=5e-3",) + _CONICAL, reaches=(_DRAIN_20,)),
     # cohesion off: hall_in625 gives no F_ip, and the Geldart class (A at this density)
-    # would switch cohesion on; the case isolates the density
+    # would switch cohesion on; the case isolates the density. A powder this light drains
+    # at its Stokes settling speed, (rho_s - rho_g) g d^2 / (18 mu_g) = 3 mm/s for 34 um:
+    # 20% of the fill would take about 140 s, so 10 free-fall times over its fill instead
     Case("c_density_100x_smaller", "continuum", "hall_in625",
          f"rho_s - rho_g 100 x smaller than Inconel's (rho_s = {_DENSITY_100X_SMALLER:g} kg/m3), "
-         "drained 20%", Expect("completes"),
+         "10 free-fall times", Expect("completes"),
          (f"powder.solid_density_kg_m3={_DENSITY_100X_SMALLER:g}", 'powder.cohesion.mode="off"',
-          "fill.mass_kg=5e-4") + _drain(1.5), reaches=(_DRAIN_20,)),
-    Case("c_courant_4x", "continuum", "hall_in625",
-         "maxCo 1.2, 4 x the scenes' 0.3, 5 g drained 20%", Expect("completes"),
-         # the step cap lifted too, or it binds before the Courant number does (the case
-         # runs the smoke level, Case.level)
-         ("levels.smoke.continuum.max_courant=1.2", "levels.smoke.continuum.max_time_step_s=2e-3")
+          "fill.mass_kg=5e-4", "levels.smoke.simulated_time_s=1.0"), reaches=(_TEN_RELAXATIONS,)),
+    # the Courant number at the largest value validation accepts, with the step cap lifted
+    # (or it binds before the Courant number does; the case runs the smoke level,
+    # Case.level); at 0.75 and above the mass balance fails by 20% drained (scenes/schema.py)
+    Case("c_courant_at_limit", "continuum", "hall_in625",
+         "maxCo 0.6, 2 x the scenes' 0.3 and the largest accepted, 5 g drained 20%",
+         Expect("completes"),
+         ("levels.smoke.continuum.max_courant=0.6", "levels.smoke.continuum.max_time_step_s=2e-3")
          + _HALL_5G,
-         reaches=(Reach("courant_max", 0.9, "the time-step cap bound first"), _DRAIN_20)),
+         reaches=(Reach("courant_max", 0.54, "the time-step cap bound first"), _DRAIN_20)),
+    Case("c_courant_above_limit", "continuum", "hall_in625",
+         "maxCo 0.75, above the accepted 0.6 (the mass balance fails there by 20% drained)",
+         Expect("refused", "levels.smoke.continuum.max_courant"),
+         ("levels.smoke.continuum.max_courant=0.75",), fast=True),
     Case("c_precession_20deg", "continuum", "wavy_duct",
          "gravity precessing on a 20 degree cone at 10 rad/s, a quarter turn", Expect("completes"),
          ("operations.manipulation.precession_half_angle_deg=20",) + _DUCT_TURN,

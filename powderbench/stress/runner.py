@@ -143,7 +143,9 @@ def _code_hash(engine: str) -> str:
     here = Path(__file__).resolve().parent
     # the engine's description judges bounds and records solver deaths: part of the case
     described = [here.parent / "engines.py", here.parent / engine / "engine.py"]
-    for path in sorted(here.glob("*.py")) + [here.parent / "scenes" / "overrides.py"] + described:
+    # how a case is run and judged; what a case is (matrix.py, edges.py) is in its own hash
+    judges = [here / name for name in ("runner.py", "reach.py", "rest.py")]
+    for path in judges + [here.parent / "scenes" / "overrides.py"] + described:
         if path.exists():
             h.update(path.read_bytes())
     return h.hexdigest()[:16]

@@ -244,7 +244,7 @@ def test_every_case_that_runs_states_what_it_must_reach():
     missing = [c.id for c in runs if not c.reaches]
     assert not missing, f"cases that run without a stressed quantity: {missing}"
     named = {c.id: {r.quantity: r for r in c.reaches} for c in matrix.CASES}
-    assert named["c_courant_4x"]["courant_max"].at_least == 0.9
+    assert named["c_courant_at_limit"]["courant_max"].at_least == 0.54
     assert named["c_alpha_at_max"]["alpha_max"].at_least > 0.619
     # every discharge is judged on 20% of its fill having left, or on a stated number of
     # relaxation times where it may not drain (an arrested or jamming powder)

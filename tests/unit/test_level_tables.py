@@ -17,8 +17,8 @@ from scene_problems import only_problem
 
 
 @pytest.mark.parametrize("key,value,allowed,unit", [
-    ("max_courant", 0, "allowed in (0, 5]", "unit 1"),
-    ("max_courant", 5.5, "allowed in (0, 5]", "unit 1"),
+    ("max_courant", 0, "allowed in (0, 0.6]", "unit 1"),
+    ("max_courant", 0.75, "allowed in (0, 0.6]", "unit 1"),
     ("outer_correctors", 0, "allowed in [1, 50]", "unit 1"),
     ("outer_correctors", 51, "allowed in [1, 50]", "unit 1"),
     ("max_time_step_s", 0, "allowed > 0 s", "unit s"),
@@ -128,10 +128,10 @@ def test_ladder_tables_are_validated(scene_data):
 
 def test_set_reaches_the_engine_tables():
     scene, variant = apply_overrides(load_scene("hall_in625"), [
-        "levels.smoke.continuum.max_courant=1.2", "levels.smoke.dem.fill_fraction=0.01"])
-    assert scene.levels["smoke"].continuum.max_courant == 1.2
+        "levels.smoke.continuum.max_courant=0.5", "levels.smoke.dem.fill_fraction=0.01"])
+    assert scene.levels["smoke"].continuum.max_courant == 0.5
     assert scene.levels["smoke"].dem.fill_fraction == 0.01
-    assert variant == "max_courant_1.2+fill_fraction_0.01"
+    assert variant == "max_courant_0.5+fill_fraction_0.01"
     with pytest.raises(SceneError) as info:
         apply_overrides(load_scene("hall_in625"), ["levels.smoke.continuum.outer_correctors=0"])
     assert "levels.smoke.continuum.outer_correctors = 0" in str(info.value)
@@ -139,13 +139,13 @@ def test_set_reaches_the_engine_tables():
 
 
 def test_the_courant_stress_case_sets_its_own_level_by_overrides():
-    (case,) = [c for c in CASES if c.id == "c_courant_4x"]
+    (case,) = [c for c in CASES if c.id == "c_courant_at_limit"]
     assert case.knobs == {}
-    assert f"levels.{case.level}.continuum.max_courant=1.2" in case.overrides
+    assert f"levels.{case.level}.continuum.max_courant=0.6" in case.overrides
     assert f"levels.{case.level}.continuum.max_time_step_s=2e-3" in case.overrides
     scene, _ = apply_overrides(load_scene(case.scene), list(case.overrides))
     level = scene.levels[case.level].continuum
-    assert (level.max_courant, level.max_time_step_s) == (1.2, 2e-3)
+    assert (level.max_courant, level.max_time_step_s) == (0.6, 2e-3)
 
 
 def _written(tmp_path, scene, level_name="smoke"):
@@ -166,11 +166,11 @@ def _entry(text, key):
 
 def test_case_writer_reads_the_continuum_knobs(tmp_path):
     scene, _ = apply_overrides(load_scene("conical_hopper"), [
-        "levels.smoke.continuum.max_courant=0.7", "levels.smoke.continuum.max_time_step_s=5e-4",
+        "levels.smoke.continuum.max_courant=0.55", "levels.smoke.continuum.max_time_step_s=5e-4",
         "levels.smoke.continuum.pressure_tolerance=1e-7",
         "levels.smoke.continuum.outer_correctors=5"])
     control, solution = _written(tmp_path, scene)
-    assert _entry(control, "maxCo") == [0.7] and _entry(control, "maxDeltaT") == [5e-4]
+    assert _entry(control, "maxCo") == [0.55] and _entry(control, "maxDeltaT") == [5e-4]
     assert _entry(solution, "nOuterCorrectors") == [5]
     p_rgh = solution[solution.index("p_rgh"):solution.index('"U.*"')]
     assert _entry(p_rgh, "tolerance") == [1e-7, 1e-7]      # p_rgh and p_rghFinal
