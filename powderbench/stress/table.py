@@ -54,7 +54,8 @@ def frame(observations: list[Observed], limit: int | None = None) -> pd.DataFram
 
 
 def collect(root: Path = STRESS_ROOT) -> list[Observed]:
-    """Every recorded observation, in the matrix's order (unknown cases last)."""
+    """Every recorded observation of a case in the matrix, in its order (the folder of a
+    case since removed or renamed is not reported)."""
     from .matrix import CASES
     order = {c.id: i for i, c in enumerate(CASES)}
     found = []
@@ -63,7 +64,7 @@ def collect(root: Path = STRESS_ROOT) -> list[Observed]:
             found.append(Observed.read(path.parent))
         except (ValueError, TypeError):
             continue
-    return sorted(found, key=lambda o: (order.get(o.case, len(order)), o.case))
+    return sorted((o for o in found if o.case in order), key=lambda o: order[o.case])
 
 
 def write(observations: list[Observed] | None = None, out: Path = REPORTS,

@@ -258,3 +258,10 @@ def test_every_case_that_runs_states_what_it_must_reach():
     for c in runs:
         vibrated = any("frequency_Hz" in o for o in c.overrides)
         assert not vibrated or "vibration_periods" in named[c.id], c.id
+
+
+def test_the_table_reports_only_cases_of_the_matrix(tmp_path):
+    for case in ("c_courant_4x", "c_alpha_at_max"):      # a renamed case's folder stays behind
+        runner.Observed(case=case, engine="continuum", scene="hall_in625", what="w",
+                        expected="completes", observed="completes", met=True, why="").write(tmp_path / case)
+    assert [o.case for o in table.collect(tmp_path)] == ["c_alpha_at_max"]
