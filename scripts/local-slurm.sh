@@ -114,7 +114,9 @@ DBD
 }
 
 start_munge() {
-  if pgrep -x munged >/dev/null; then return; fi
+  # a munged that answers here: not merely one in the process table (a chroot sees the
+  # host's processes, but not its socket)
+  if munge -n </dev/null 2>/dev/null | unmunge >/dev/null 2>&1; then return; fi
   if [ ! -s /etc/munge/munge.key ]; then
     dd if=/dev/urandom of=/etc/munge/munge.key bs=1024 count=1 status=none
   fi
