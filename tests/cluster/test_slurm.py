@@ -30,14 +30,20 @@ pytestmark = pytest.mark.skipif(bool(needs), reason="; ".join(needs))
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
     folder = tmp_path_factory.mktemp("slurm")
-    start = subprocess.run(["bash", str(SCRIPT), "start", str(folder)], capture_output=True,
-                           text=True, timeout=120)
-    if start.returncode != 0:      # leave no daemon of a half-started cluster behind
+    def stop():
         subprocess.run(["bash", str(SCRIPT), "stop", str(folder)], capture_output=True, timeout=60)
+    try:
+        start = subprocess.run(["bash", str(SCRIPT), "start", str(folder)], capture_output=True,
+                               text=True, timeout=120)
+    except subprocess.TimeoutExpired:
+        stop()                     # leave no daemon of a half-started cluster behind
+        raise
+    if start.returncode != 0:
+        stop()
     assert start.returncode == 0, start.stderr
     env = dict(os.environ, SLURM_CONF=str(folder / "slurm.conf"))
     yield env
-    subprocess.run(["bash", str(SCRIPT), "stop", str(folder)], capture_output=True, timeout=60)
+    stop()
 
 
 def _cli(*args, env, timeout=900):
