@@ -16,6 +16,11 @@ if TYPE_CHECKING:      # the runner and the records load when a run needs them
     from ..runs.record import RunRecord
 
 
+#: LIGGGHTS' floor on Young's modulus in SI units ("youngsModulus >= 5e6 required for SI
+#: units", src/global_properties.cpp), without its 'soft_particles yes' override
+LIGGGHTS_MIN_YOUNGS_PA = 5e6
+
+
 class DemEngine(Engine):
     name, label = "dem", "DEM"
     size_unit, throughput_unit = "particles", "particle-steps/CPU s"
@@ -49,9 +54,29 @@ class DemEngine(Engine):
             raise self.RefusedScene(f"options {', '.join(unknown)}: the DEM engine takes "
                                     f"{', '.join(sorted(fields))}")
         dem_options = DemOptions(**opts)
+        self._refuse_softer_than_liggghts_allows(scene, level, dem_options)
         from . import runner
         return self.note_how_to_open(runner.run_scene(scene, level, np_ranks, force=force,
                                                       variant=variant, options=dem_options))
+
+    def _refuse_softer_than_liggghts_allows(self, scene, level, options) -> None:
+        """Before any compute: the softened Young's modulus of each run's plan must reach
+        the floor LIGGGHTS accepts in SI units, or LIGGGHTS stops at start-up. The modulus
+        is softened in proportion to v_c^2 = g D_open, so the opening that reaches the
+        floor is D_open x floor / E."""
+        from .plan import plan_run
+        for _, case in self.variant_scenes(scene):
+            plan = plan_run(case, level, options)
+            if plan.youngs_Pa >= LIGGGHTS_MIN_YOUNGS_PA:
+                continue
+            field = case.geometry.passage_field()
+            value = float(getattr(case.geometry, field.rsplit(".", 1)[1]))
+            raise self.RefusedScene(
+                f"{field} = {value:.4g} m: the DEM softens Young's modulus for an impact at "
+                f"v_c = {plan.characteristic_speed_m_s:.3g} m/s ({plan.speed_rule}) to "
+                f"{plan.youngs_Pa:.3g} Pa, under the {LIGGGHTS_MIN_YOUNGS_PA:g} Pa LIGGGHTS "
+                f"accepts in SI units; allowed for this powder: {field} >= "
+                f"{value * LIGGGHTS_MIN_YOUNGS_PA / plan.youngs_Pa:.3g} m (or a faster wall)")
 
     def variants(self, scene: Scene) -> list[str]:
         from . import runner

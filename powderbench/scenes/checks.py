@@ -141,24 +141,62 @@ def operation_problems(scene: Scene) -> list[Problem]:
     return out
 
 
+def top_area_m2(geometry) -> float:
+    """The cross-section of the fill region at its top: its widest (the funnel and the
+    slot hopper widen upwards; the boxes are prisms)."""
+    kind = geometry.kind
+    if kind == "conical_funnel":
+        return math.pi * geometry.top_radius_m ** 2
+    if kind == "slot_hopper":
+        return geometry.top_width_m * geometry.depth_m
+    if kind == "wavy_duct":
+        return geometry.hopper_width_m ** 2
+    return geometry.width_m * geometry.depth_m
+
+
+def _coarsest_cell(scene: Scene) -> tuple[str, float]:
+    """(field, value) of the largest continuum cell over the scene's levels."""
+    name, level = max(scene.levels.items(), key=lambda kv: kv[1].continuum.cell_size_m)
+    return f"levels.{name}.continuum.cell_size_m", level.continuum.cell_size_m
+
+
 def fill_problems(scene: Scene) -> list[Problem]:
+    """The fill fits in the geometry below a headspace of one coarsest continuum cell, and
+    is at least one layer of those cells. A fill in the top row of cells, against the open
+    top, compacts past alphaMax + 0.01 in its first 0.01 s (the conical hopper full: 0.6302;
+    0.5624 one row lower); a smaller one fills no cell, and the continuum starts empty."""
     f = scene.fill
     if (f.mass_kg is None) == (f.height_m is None):
         return [Problem("fill", {"mass_kg": f.mass_kg, "height_m": f.height_m},
                         "give exactly one of fill.mass_kg (kg, > 0) and fill.height_m (m, > 0)")]
+    height = geometry_height_m(scene.geometry)
+    cell_field, cell = _coarsest_cell(scene) if scene.levels else ("", 0.0)
+    layer = f"one layer of the coarsest continuum cells ({cell_field} = {cell:g} m)"
+    headspace = f"below a headspace of one of those cells ({cell_field} = {cell:g} m)"
     if f.height_m is not None:
-        height = geometry_height_m(scene.geometry)
-        if f.height_m > height:
+        highest = height - cell
+        if f.height_m > highest:
             return [Problem("fill.height_m", f.height_m,
-                            f"does not fit: the geometry is {height:.4g} m high; allowed "
-                            f"(0, {height:.4g}] m")]
+                            f"does not fit: the geometry is {height:.4g} m high, and the fill stays "
+                            f"{headspace}; allowed [{cell:.4g}, {highest:.4g}] m")]
+        if f.height_m < cell:
+            return [Problem("fill.height_m", f.height_m,
+                            f"is less than {layer}; allowed [{cell:.4g}, {highest:.4g}] m")]
     if f.mass_kg is not None:
-        capacity = (scene.geometry.fill_capacity_m3() * f.solids_fraction *
-                    scene.powder.solid_density_kg_m3)
+        per_m3 = f.solids_fraction * scene.powder.solid_density_kg_m3
+        capacity = max(0.0, scene.geometry.fill_capacity_m3() - top_area_m2(scene.geometry) * cell) * per_m3
+        # one cell high over the geometry's mean cross-section
+        smallest = scene.geometry.fill_capacity_m3() * per_m3 * min(1.0, cell / height)
         if f.mass_kg > capacity:
             return [Problem("fill.mass_kg", f.mass_kg,
                             f"does not fit: the geometry holds {capacity:.4g} kg of this powder at "
-                            f"fill.solids_fraction = {f.solids_fraction}; allowed (0, {capacity:.4g}] kg")]
+                            f"fill.solids_fraction = {f.solids_fraction} {headspace}; allowed "
+                            f"[{smallest:.4g}, {capacity:.4g}] kg")]
+        if f.mass_kg < smallest:
+            return [Problem("fill.mass_kg", f.mass_kg,
+                            f"is less than {layer} over the geometry's mean cross-section at "
+                            f"fill.solids_fraction = {f.solids_fraction}; allowed "
+                            f"[{smallest:.4g}, {capacity:.4g}] kg")]
     return []
 
 

@@ -89,3 +89,21 @@ def test_the_watchdog_stops_a_silent_process(tmp_path, monkeypatch):
     from powderbench.dem.outputs import error_lines
     errors = error_lines(text)
     assert errors and "watchdog" in errors[0] and "started" in errors[0]
+
+
+def test_a_contact_softer_than_liggghts_accepts_is_refused_before_compute(tmp_path):
+    # the Hall funnel's smallest orifice validation accepts (0.121 mm): v_c = sqrt(g D)
+    # = 0.049 m/s softens E to 1.8e6 Pa, under LIGGGHTS' 5e6 Pa in SI units; E grows with D,
+    # so the opening that reaches the floor is 0.121 mm x 5e6 / 1.83e6 = 0.33 mm
+    from powderbench import engines
+    from powderbench.runs.record import results_under
+    scene, _ = apply_overrides(load_scene("hall_in625"), ["geometry.orifice_radius_m=0.000121"])
+    dem = engines.get("dem")
+    with results_under(tmp_path), pytest.raises(dem.RefusedScene) as err:
+        dem.run(scene, "smoke")
+    msg = str(err.value)
+    assert "geometry.orifice_radius_m = 0.000121 m" in msg and "5e+06 Pa" in msg
+    assert "allowed for this powder: geometry.orifice_radius_m >= 0.00033" in msg
+    assert not any(tmp_path.iterdir())          # nothing written, nothing run
+    ok, _ = apply_overrides(load_scene("hall_in625"), ["geometry.orifice_radius_m=0.00034"])
+    assert plan_run(ok, "smoke").youngs_Pa >= 5e6

@@ -21,8 +21,12 @@ def test_the_search_finds_the_stated_bounds():
     f_max = math.sqrt(GAMMA_MAX * 9.81 / a) / (2 * math.pi)
     f, how = edges.edge_value(bed, "operations.vibration.0.frequency_Hz", "up")
     assert f <= f_max and f > f_max / edges.RESOLUTION, (f, f_max, how)
+    # the fill stays a coarsest cell (the smoke level's 10 mm) below the 0.4 m top
+    top = bed.geometry.height_m - bed.levels["smoke"].continuum.cell_size_m
     h, _ = edges.edge_value(bed, "fill.height_m", "up")
-    assert h <= bed.geometry.height_m and h > bed.geometry.height_m / edges.RESOLUTION
+    assert h <= top and h > top / edges.RESOLUTION
+    low, _ = edges.edge_value(bed, "fill.height_m", "down")
+    assert low >= 0.01 and low < 0.01 * edges.RESOLUTION
     low, how = edges.edge_value(bed, "operations.vibration.0.amplitude_m", "down")
     assert math.isclose(low, a / edges.REACH) and "accepted down" in how
 

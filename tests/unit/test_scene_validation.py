@@ -201,6 +201,26 @@ def test_fill_that_does_not_fit_is_refused(scene_data):
     assert p.field == "fill.mass_kg" and "does not fit" in str(p) and "kg" in str(p)
 
 
+def test_a_fill_under_one_cell_layer_is_refused(scene_data):
+    # the conical hopper holds 0.3074 kg at 0.55 in its 0.12 m; one 4 mm smoke cell of
+    # that height is 0.3074 x 4 / 120 = 10.25 g: 2e-7 kg filled no cell and started empty;
+    # below a 4 mm headspace under its 50 mm top radius it holds 0.3074 - 0.0432 = 0.2642 kg
+    data = scene_data("conical_hopper")
+    data["fill"]["mass_kg"] = 2e-7
+    p = only_problem(data)
+    assert p.field == "fill.mass_kg" and "one layer of the coarsest continuum cells" in str(p)
+    assert "levels.smoke.continuum.cell_size_m = 0.004 m" in str(p) and "allowed [0.01025, 0.2642] kg" in str(p)
+    data["fill"]["mass_kg"] = 0.0103
+    assert parse_scene(data).fill.mass_kg == 0.0103
+    data["fill"]["mass_kg"] = 0.295     # reached the top row: alpha 0.6302 in a real run
+    p = only_problem(data)
+    assert p.field == "fill.mass_kg" and "headspace" in str(p)
+    bed = scene_data("vibrated_bed")
+    bed["fill"]["height_m"] = 0.005
+    p = only_problem(bed)
+    assert p.field == "fill.height_m" and "allowed [0.01, 0.39] m" in str(p)
+
+
 def test_mu_i_closure_needs_its_parameters(scene_data):
     data = scene_data("conical_hopper")
     data["powder"]["rheology"] = {"closure": "muI", "mu_s": 0.38, "mu_2": 0.64}
