@@ -54,19 +54,26 @@ class DemEngine(Engine):
             raise self.RefusedScene(f"options {', '.join(unknown)}: the DEM engine takes "
                                     f"{', '.join(sorted(fields))}")
         dem_options = DemOptions(**opts)
-        self._refuse_softer_than_liggghts_allows(scene, level, dem_options)
+        self._refuse_before_compute(scene, level, dem_options)
         from . import runner
         return self.note_how_to_open(runner.run_scene(scene, level, np_ranks, force=force,
                                                       variant=variant, options=dem_options))
 
-    def _refuse_softer_than_liggghts_allows(self, scene, level, options) -> None:
-        """Before any compute: the softened Young's modulus of each run's plan must reach
-        the floor LIGGGHTS accepts in SI units, or LIGGGHTS stops at start-up. The modulus
-        is softened in proportion to v_c^2 = g D_open, so the opening that reaches the
-        floor is D_open x floor / E."""
+    def _refuse_before_compute(self, scene, level, options) -> None:
+        """What LIGGGHTS would stop on, refused from each run's plan before any compute: a
+        plane scene's periodic slab thinner than a particle (insert/pack places none), and
+        a softened Young's modulus under the floor LIGGGHTS accepts in SI units. The
+        modulus is softened in proportion to v_c^2 = g D_open, so the opening that
+        reaches the floor is D_open x floor / E."""
         from .plan import plan_run
         for _, case in self.variant_scenes(scene):
             plan = plan_run(case, level, options)
+            if plan.slab_depth_m is not None and plan.slab_depth_m < plan.diameter_m:
+                raise self.RefusedScene(
+                    f"powder.mean_diameter_m = {case.powder.mean_diameter_m:.4g} m: the DEM's "
+                    f"particles ({plan.diameter_m:.4g} m at levels.{level}.dem.diameter_scale) are "
+                    f"wider than its periodic slab ({plan.slab_depth_m:.4g} m deep), which holds "
+                    f"none; allowed: a DEM diameter <= the slab depth, {plan.slab_depth_m:.4g} m")
             if plan.youngs_Pa >= LIGGGHTS_MIN_YOUNGS_PA:
                 continue
             field = case.geometry.passage_field()

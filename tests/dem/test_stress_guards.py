@@ -107,3 +107,16 @@ def test_a_contact_softer_than_liggghts_accepts_is_refused_before_compute(tmp_pa
     assert not any(tmp_path.iterdir())          # nothing written, nothing run
     ok, _ = apply_overrides(load_scene("hall_in625"), ["geometry.orifice_radius_m=0.00034"])
     assert plan_run(ok, "smoke").youngs_Pa >= 5e6
+
+
+def test_particles_wider_than_the_slab_are_refused_before_compute(tmp_path):
+    # 17.9 mm beads pass the slot hopper's 18 mm slot, but not into its 15 mm periodic slab:
+    # insert/pack placed none and LIGGGHTS divided by the zero atom count
+    from powderbench import engines
+    from powderbench.runs.record import results_under
+    scene, _ = apply_overrides(load_scene("slot_hopper"), ["powder.mean_diameter_m=0.0179"])
+    dem = engines.get("dem")
+    with results_under(tmp_path), pytest.raises(dem.RefusedScene) as err:
+        dem.run(scene, "smoke")
+    assert "powder.mean_diameter_m = 0.0179 m" in str(err.value) and "<= the slab depth, 0.015 m" in str(err.value)
+    assert not any(tmp_path.iterdir())
