@@ -19,6 +19,10 @@ if TYPE_CHECKING:      # the runner and the records load when a run needs them
 #: LIGGGHTS' floor on Young's modulus in SI units ("youngsModulus >= 5e6 required for SI
 #: units", src/global_properties.cpp), without its 'soft_particles yes' override
 LIGGGHTS_MIN_YOUNGS_PA = 5e6
+#: a periodic slab must hold the neighbour cutoff, the contact distance d plus the 0.25 d
+#: skin (dem/deck.py): the vibrated bed's DEM failed at 1.2 d (LIGGGHTS' region neighbour
+#: list assertion; none inserted at 1.0 d) and ran at 1.3 and 1.5 d
+SLAB_CUTOFF_DIAMETERS = 1.25
 
 
 class DemEngine(Engine):
@@ -61,19 +65,21 @@ class DemEngine(Engine):
 
     def _refuse_before_compute(self, scene, level, options) -> None:
         """What LIGGGHTS would stop on, refused from each run's plan before any compute: a
-        plane scene's periodic slab thinner than a particle (insert/pack places none), and
+        plane scene's periodic slab thinner than the neighbour cutoff, and
         a softened Young's modulus under the floor LIGGGHTS accepts in SI units. The
         modulus is softened in proportion to v_c^2 = g D_open, so the opening that
         reaches the floor is D_open x floor / E."""
         from .plan import plan_run
         for _, case in self.variant_scenes(scene):
             plan = plan_run(case, level, options)
-            if plan.slab_depth_m is not None and plan.slab_depth_m < plan.diameter_m:
+            cutoff = SLAB_CUTOFF_DIAMETERS * plan.diameter_m
+            if plan.slab_depth_m is not None and plan.slab_depth_m < cutoff:
                 raise self.RefusedScene(
                     f"powder.mean_diameter_m = {case.powder.mean_diameter_m:.4g} m: the DEM's "
-                    f"particles ({plan.diameter_m:.4g} m at levels.{level}.dem.diameter_scale) are "
-                    f"wider than its periodic slab ({plan.slab_depth_m:.4g} m deep), which holds "
-                    f"none; allowed: a DEM diameter <= the slab depth, {plan.slab_depth_m:.4g} m")
+                    f"periodic slab ({plan.slab_depth_m:.4g} m deep) is thinner than its neighbour "
+                    f"cutoff, {SLAB_CUTOFF_DIAMETERS:g} DEM diameters ({cutoff:.4g} m at "
+                    f"levels.{level}.dem.diameter_scale); allowed: a DEM diameter <= "
+                    f"{plan.slab_depth_m / SLAB_CUTOFF_DIAMETERS:.4g} m, or a deeper geometry.depth_m")
             if plan.youngs_Pa >= LIGGGHTS_MIN_YOUNGS_PA:
                 continue
             field = case.geometry.passage_field()

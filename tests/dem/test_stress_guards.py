@@ -109,7 +109,7 @@ def test_a_contact_softer_than_liggghts_accepts_is_refused_before_compute(tmp_pa
     assert plan_run(ok, "smoke").youngs_Pa >= 5e6
 
 
-def test_particles_wider_than_the_slab_are_refused_before_compute(tmp_path):
+def test_a_slab_thinner_than_the_neighbour_cutoff_is_refused_before_compute(tmp_path):
     # 17.9 mm beads pass the slot hopper's 18 mm slot, but not into its 15 mm periodic slab:
     # insert/pack placed none and LIGGGHTS divided by the zero atom count
     from powderbench import engines
@@ -118,5 +118,10 @@ def test_particles_wider_than_the_slab_are_refused_before_compute(tmp_path):
     dem = engines.get("dem")
     with results_under(tmp_path), pytest.raises(dem.RefusedScene) as err:
         dem.run(scene, "smoke")
-    assert "powder.mean_diameter_m = 0.0179 m" in str(err.value) and "<= the slab depth, 0.015 m" in str(err.value)
+    assert "powder.mean_diameter_m = 0.0179 m" in str(err.value) and "0.015 m deep" in str(err.value)
+    assert "allowed: a DEM diameter <= 0.012 m" in str(err.value)
     assert not any(tmp_path.iterdir())
+    # the vibrated bed's 1.75 mm beads in a 2.1 mm slab (1.2 d) failed in LIGGGHTS: refused
+    thin, _ = apply_overrides(load_scene("vibrated_bed"), ["geometry.depth_m=0.0021"])
+    with results_under(tmp_path), pytest.raises(dem.RefusedScene, match="neighbour cutoff"):
+        dem.run(thin, "smoke")
