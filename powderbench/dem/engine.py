@@ -19,6 +19,8 @@ if TYPE_CHECKING:      # the runner and the records load when a run needs them
 #: LIGGGHTS' floor on Young's modulus in SI units ("youngsModulus >= 5e6 required for SI
 #: units", src/global_properties.cpp), without its 'soft_particles yes' override
 LIGGGHTS_MIN_YOUNGS_PA = 5e6
+#: and its ceiling ("youngsModulus <= 1e9 required for SI units"), without 'hard_particles yes'
+LIGGGHTS_MAX_YOUNGS_PA = 1e9
 #: a periodic slab must hold the neighbour cutoff, the contact distance d plus the 0.25 d
 #: skin (dem/deck.py): the vibrated bed's DEM failed at 1.2 d (LIGGGHTS' region neighbour
 #: list assertion; none inserted at 1.0 d) and ran at 1.3 and 1.5 d
@@ -65,10 +67,10 @@ class DemEngine(Engine):
 
     def _refuse_before_compute(self, scene, level, options) -> None:
         """What LIGGGHTS would stop on, refused from each run's plan before any compute: a
-        plane scene's periodic slab thinner than the neighbour cutoff, and
-        a softened Young's modulus under the floor LIGGGHTS accepts in SI units. The
-        modulus is softened in proportion to v_c^2 = g D_open, so the opening that
-        reaches the floor is D_open x floor / E."""
+        plane scene's periodic slab thinner than the neighbour cutoff, and a Young's
+        modulus outside the range LIGGGHTS accepts in SI units. The overlap rule scales
+        the modulus with v_c^2 (v_c = sqrt(g D_open), or the peak wall speed), so the
+        opening or the wall speed that reaches a bound follows from the plan's own."""
         from .plan import plan_run
         for _, case in self.variant_scenes(scene):
             plan = plan_run(case, level, options)
@@ -80,6 +82,18 @@ class DemEngine(Engine):
                     f"cutoff, {SLAB_CUTOFF_DIAMETERS:g} DEM diameters ({cutoff:.4g} m at "
                     f"levels.{level}.dem.diameter_scale); allowed: a DEM diameter <= "
                     f"{plan.slab_depth_m / SLAB_CUTOFF_DIAMETERS:.4g} m, or a deeper geometry.depth_m")
+            if plan.youngs_Pa > LIGGGHTS_MAX_YOUNGS_PA:
+                vib = [v for v in case.operations.vibration if v.frequency_Hz > 0 and v.amplitude_m > 0]
+                where = "operations.vibration.0.amplitude_m" if vib else "powder.youngs_modulus_Pa"
+                value = vib[0].amplitude_m if vib else case.powder.youngs_modulus_Pa
+                # E grows with v_c^2: the fastest wall LIGGGHTS accepts
+                v_max = plan.characteristic_speed_m_s * math.sqrt(LIGGGHTS_MAX_YOUNGS_PA / plan.youngs_Pa)
+                raise self.RefusedScene(
+                    f"{where} = {value:.4g}: the DEM stiffens Young's modulus for an impact at "
+                    f"v_c = {plan.characteristic_speed_m_s:.3g} m/s ({plan.speed_rule}) to "
+                    f"{plan.youngs_Pa:.3g} Pa, over the {LIGGGHTS_MAX_YOUNGS_PA:g} Pa LIGGGHTS "
+                    f"accepts in SI units; allowed for this powder: a peak wall speed A (2 pi f) "
+                    f"<= {v_max:.3g} m/s")
             if plan.youngs_Pa >= LIGGGHTS_MIN_YOUNGS_PA:
                 continue
             field = case.geometry.passage_field()

@@ -67,6 +67,9 @@ def size_problems(scene: Scene) -> list[Problem]:
 #: stability matrix's 10 kHz case runs at 400; a bed far beyond is a gas the models here
 #: were not built for, and its time steps shrink with 1/f
 GAMMA_MAX = 1000.0
+#: peak wall speed A omega: the vibrated bed's continuum wall-heat-flux run held at 12.6
+#: m/s (80 mm at 25 Hz) and failed at 15.6 m/s (a negative gas temperature in the thermo)
+MAX_WALL_SPEED_M_S = 12.0
 #: a vibration's amplitude at most this share of the geometry's height
 AMPLITUDE_SHARE = 0.25
 #: vibration cycles a level may ask for: the continuum takes 48 steps a cycle, so at most
@@ -96,6 +99,12 @@ def _vibration_size_problems(scene: Scene, i: int, v) -> list[Problem]:
                            f"Gamma = A (2 pi f)^2 / g = {gamma:.4g} at {v.frequency_Hz:g} Hz; allowed "
                            f"Gamma <= {GAMMA_MAX:g}, i.e. amplitude <= {GAMMA_MAX * g / omega ** 2:.4g} m "
                            "at this frequency; unit m"))
+    speed = v.amplitude_m * omega
+    if speed > MAX_WALL_SPEED_M_S:
+        out.append(Problem(f"{where}.amplitude_m", v.amplitude_m,
+                           f"peak wall speed A (2 pi f) = {speed:.4g} m/s at {v.frequency_Hz:g} Hz; "
+                           f"allowed <= {MAX_WALL_SPEED_M_S:g} m/s, i.e. amplitude <= "
+                           f"{MAX_WALL_SPEED_M_S / omega:.4g} m at this frequency; unit m"))
     height = geometry_height_m(scene.geometry)
     if v.amplitude_m > AMPLITUDE_SHARE * height:
         out.append(Problem(f"{where}.amplitude_m", v.amplitude_m,

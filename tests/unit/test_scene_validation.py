@@ -221,6 +221,15 @@ def test_a_fill_under_one_cell_layer_is_refused(scene_data):
     assert p.field == "fill.height_m" and "allowed [0.01, 0.39] m" in str(p)
 
 
+def test_a_wall_faster_than_the_continuum_held_is_refused(scene_data):
+    # 99.6 mm at 25 Hz: A omega = 15.65 m/s, where the wall-heat-flux run failed (12.6 held)
+    data = scene_data("vibrated_bed")
+    data["operations"]["vibration"][0]["amplitude_m"] = 0.0996
+    p = only_problem(data)
+    assert p.field == "operations.vibration.0.amplitude_m" and "15.65 m/s" in str(p)
+    assert "allowed <= 12 m/s" in str(p) and "amplitude <= 0.07639 m" in str(p)
+
+
 def test_mu_i_closure_needs_its_parameters(scene_data):
     data = scene_data("conical_hopper")
     data["powder"]["rheology"] = {"closure": "muI", "mu_s": 0.38, "mu_2": 0.64}
