@@ -67,9 +67,10 @@ def size_problems(scene: Scene) -> list[Problem]:
 #: stability matrix's 10 kHz case runs at 400; a bed far beyond is a gas the models here
 #: were not built for, and its time steps shrink with 1/f
 GAMMA_MAX = 1000.0
-#: peak wall speed A omega: the vibrated bed's continuum wall-heat-flux run held at 12.6
-#: m/s (80 mm at 25 Hz) and failed at 15.6 m/s (a negative gas temperature in the thermo)
-MAX_WALL_SPEED_M_S = 12.0
+#: peak wall speed A omega: the wavy duct's continuum held at 3.22 m/s (1.25 mm at 410 Hz)
+#: and failed at 3.50 m/s (445 Hz) on a negative gas temperature within 0.2 ms; the
+#: vibrated box held to 12.6 m/s and failed at 15.6 m/s the same way
+MAX_WALL_SPEED_M_S = 3.2
 #: a vibration's amplitude at most this share of the geometry's height
 AMPLITUDE_SHARE = 0.25
 #: vibration cycles a level may ask for: the continuum takes 48 steps a cycle, so at most

@@ -128,11 +128,11 @@ def test_a_slab_thinner_than_the_neighbour_cutoff_is_refused_before_compute(tmp_
 
 
 def test_a_wall_too_fast_for_liggghts_stiffness_ceiling_is_refused(tmp_path):
-    # 445 Hz at 1.25 mm: A omega = 3.5 m/s stiffens E to 3.2e9 Pa, over LIGGGHTS' 1e9 Pa;
-    # E grows with v_c^2, so the fastest wall it accepts is 3.5 x sqrt(1e9 / 3.2e9) = 1.95 m/s
+    # 400 Hz at 1.25 mm: A omega = 3.14 m/s stiffens E to 2.6e9 Pa, over LIGGGHTS' 1e9 Pa;
+    # E grows with v_c^2, so the fastest wall it accepts is 3.14 x sqrt(1e9 / 2.6e9) = 1.95 m/s
     from powderbench import engines
     from powderbench.runs.record import results_under
-    scene, _ = apply_overrides(load_scene("vibrated_bed"), ["operations.vibration.0.frequency_Hz=445"])
+    scene, _ = apply_overrides(load_scene("vibrated_bed"), ["operations.vibration.0.frequency_Hz=400"])
     dem = engines.get("dem")
     with results_under(tmp_path), pytest.raises(dem.RefusedScene) as err:
         dem.run(scene, "smoke")

@@ -222,12 +222,12 @@ def test_a_fill_under_one_cell_layer_is_refused(scene_data):
 
 
 def test_a_wall_faster_than_the_continuum_held_is_refused(scene_data):
-    # 99.6 mm at 25 Hz: A omega = 15.65 m/s, where the wall-heat-flux run failed (12.6 held)
-    data = scene_data("vibrated_bed")
-    data["operations"]["vibration"][0]["amplitude_m"] = 0.0996
+    # 1.25 mm at 445 Hz: A omega = 3.50 m/s, where the duct's continuum failed (3.22 held)
+    data = scene_data("wavy_duct")
+    data["operations"]["vibration"][0]["frequency_Hz"] = 445.0
     p = only_problem(data)
-    assert p.field == "operations.vibration.0.amplitude_m" and "15.65 m/s" in str(p)
-    assert "allowed <= 12 m/s" in str(p) and "amplitude <= 0.07639 m" in str(p)
+    assert p.field == "operations.vibration.0.amplitude_m" and "3.495 m/s" in str(p)
+    assert "allowed <= 3.2 m/s" in str(p) and "amplitude <= 0.001144 m" in str(p)
 
 
 def test_mu_i_closure_needs_its_parameters(scene_data):
