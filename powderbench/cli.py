@@ -416,6 +416,11 @@ def cmd_view(args: argparse.Namespace) -> int:
     names = [args.engine] if args.engine else list(engines.models())
     for name in names:
         directory = run_dir(args.scene, name, args.level, args.variant)
+        if args.variant and not directory.is_dir():
+            # the engines name a sweep value's runs alike, the continuum adding its
+            # vibration representation (frequency_Hz_25 -> frequency_Hz_25_wall_heat_flux)
+            near = sorted(directory.parent.glob(f"{args.variant}_*"), key=lambda p: "wall_heat_flux" not in p.name)
+            directory = near[0] if near else directory
         found = engines.get(name).viewer_files(directory)
         if not found:
             _complain(f"ERROR {directory}: no {name} files to open (run it first: powderbench run "

@@ -54,3 +54,20 @@ def test_scene_schema_describes_every_shipped_scene(tmp_path):
             assert set(data[table]) <= set(fields), (path.name, table)
     powder = schema["$defs"]["Powder"]["properties"]["restitution"]
     assert powder.get("exclusiveMinimum") == 0 and powder.get("maximum") == 1
+
+
+def test_view_finds_the_continuum_run_of_a_dem_sweep_value(tmp_path, capsys):
+    """--variant frequency_Hz_25 names the DEM's run; the continuum's runs of that value add
+    their vibration representation, and the paper's (wall heat flux) is the one opened."""
+    from powderbench.runs.record import results_under
+    base = tmp_path / "vibrated_bed"
+    for v in ("frequency_Hz_25_sinusoidal_gravity", "frequency_Hz_25_wall_heat_flux"):
+        (base / "continuum" / "standard" / v / "case").mkdir(parents=True)
+        (base / "continuum" / "standard" / v / "case" / "case.foam").touch()
+    frames = base / "dem" / "standard" / "frequency_Hz_25" / "dumps"
+    frames.mkdir(parents=True)
+    (frames / "particles_100.vtk").write_text("")
+    with results_under(tmp_path):
+        assert main(["view", "vibrated_bed", "--level", "standard", "--variant", "frequency_Hz_25"]) == 0
+    out = capsys.readouterr().out
+    assert "frequency_Hz_25_wall_heat_flux/case/case.foam" in out and "particles_..vtk" in out
