@@ -91,20 +91,27 @@ def test_the_watchdog_stops_a_silent_process(tmp_path, monkeypatch):
     assert errors and "watchdog" in errors[0] and "started" in errors[0]
 
 
+def _refusal_before_compute(tmp_path, scene_name: str, *sets: str) -> str:
+    """The DEM engine's refusal of a scene with these --set overrides, checked to have
+    written nothing (no run folder, no solver started)."""
+    from powderbench import engines
+    from powderbench.runs.record import results_under
+    scene, _ = apply_overrides(load_scene(scene_name), list(sets))
+    dem = engines.get("dem")
+    out = tmp_path / scene_name
+    with results_under(out), pytest.raises(dem.RefusedScene) as err:
+        dem.run(scene, "smoke")
+    assert not out.exists() or not any(out.iterdir())
+    return str(err.value)
+
+
 def test_a_contact_softer_than_liggghts_accepts_is_refused_before_compute(tmp_path):
     # the Hall funnel's smallest orifice validation accepts (0.121 mm): v_c = sqrt(g D)
     # = 0.049 m/s softens E to 1.8e6 Pa, under LIGGGHTS' 5e6 Pa in SI units; E grows with D,
     # so the opening that reaches the floor is 0.121 mm x 5e6 / 1.83e6 = 0.33 mm
-    from powderbench import engines
-    from powderbench.runs.record import results_under
-    scene, _ = apply_overrides(load_scene("hall_in625"), ["geometry.orifice_radius_m=0.000121"])
-    dem = engines.get("dem")
-    with results_under(tmp_path), pytest.raises(dem.RefusedScene) as err:
-        dem.run(scene, "smoke")
-    msg = str(err.value)
+    msg = _refusal_before_compute(tmp_path, "hall_in625", "geometry.orifice_radius_m=0.000121")
     assert "geometry.orifice_radius_m = 0.000121 m" in msg and "5e+06 Pa" in msg
     assert "allowed for this powder: geometry.orifice_radius_m >= 0.00033" in msg
-    assert not any(tmp_path.iterdir())          # nothing written, nothing run
     ok, _ = apply_overrides(load_scene("hall_in625"), ["geometry.orifice_radius_m=0.00034"])
     assert plan_run(ok, "smoke").youngs_Pa >= 5e6
 
@@ -112,29 +119,15 @@ def test_a_contact_softer_than_liggghts_accepts_is_refused_before_compute(tmp_pa
 def test_a_slab_thinner_than_the_neighbour_cutoff_is_refused_before_compute(tmp_path):
     # 17.9 mm beads pass the slot hopper's 18 mm slot, but not into its 15 mm periodic slab:
     # insert/pack placed none and LIGGGHTS divided by the zero atom count
-    from powderbench import engines
-    from powderbench.runs.record import results_under
-    scene, _ = apply_overrides(load_scene("slot_hopper"), ["powder.mean_diameter_m=0.0179"])
-    dem = engines.get("dem")
-    with results_under(tmp_path), pytest.raises(dem.RefusedScene) as err:
-        dem.run(scene, "smoke")
-    assert "powder.mean_diameter_m = 0.0179 m" in str(err.value) and "0.015 m deep" in str(err.value)
-    assert "allowed: a DEM diameter <= 0.012 m" in str(err.value)
-    assert not any(tmp_path.iterdir())
+    msg = _refusal_before_compute(tmp_path, "slot_hopper", "powder.mean_diameter_m=0.0179")
+    assert "powder.mean_diameter_m = 0.0179 m" in msg and "0.015 m deep" in msg
+    assert "allowed: a DEM diameter <= 0.012 m" in msg
     # the vibrated bed's 1.75 mm beads in a 2.1 mm slab (1.2 d) failed in LIGGGHTS: refused
-    thin, _ = apply_overrides(load_scene("vibrated_bed"), ["geometry.depth_m=0.0021"])
-    with results_under(tmp_path), pytest.raises(dem.RefusedScene, match="neighbour cutoff"):
-        dem.run(thin, "smoke")
+    assert "neighbour cutoff" in _refusal_before_compute(tmp_path, "vibrated_bed", "geometry.depth_m=0.0021")
 
 
 def test_a_wall_too_fast_for_liggghts_stiffness_ceiling_is_refused(tmp_path):
     # 400 Hz at 1.25 mm: A omega = 3.14 m/s stiffens E to 2.6e9 Pa, over LIGGGHTS' 1e9 Pa;
     # E grows with v_c^2, so the fastest wall it accepts is 3.14 x sqrt(1e9 / 2.6e9) = 1.95 m/s
-    from powderbench import engines
-    from powderbench.runs.record import results_under
-    scene, _ = apply_overrides(load_scene("vibrated_bed"), ["operations.vibration.0.frequency_Hz=400"])
-    dem = engines.get("dem")
-    with results_under(tmp_path), pytest.raises(dem.RefusedScene) as err:
-        dem.run(scene, "smoke")
-    assert "1e+09 Pa" in str(err.value) and "A (2 pi f) <= 1.95 m/s" in str(err.value)
-    assert not any(tmp_path.iterdir())
+    msg = _refusal_before_compute(tmp_path, "vibrated_bed", "operations.vibration.0.frequency_Hz=400")
+    assert "1e+09 Pa" in msg and "A (2 pi f) <= 1.95 m/s" in msg
