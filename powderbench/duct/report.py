@@ -98,8 +98,7 @@ def write_report(study: Study | None = None, root: Path = RESULTS, out: Path = R
             if p:
                 figures.append((title, p))
     done = [m for m in measured if m.ok]
-    cpu_h = sum(m.cpu_s for m in done) / 3600
-    drains = [m for m in done if m.case.sweep == study.sweeps[0].name or "stop" in " ".join(m.case.sets)]
+    cpu_h, drains = study_cost(study, done)
     cost = (f"{len(done)} of {len(measured)} cases complete, {cpu_h:.2f} CPU-hours on this "
             f"machine (2 cores); the paper: {PAPER_CORE_HOURS_2MM:.0f} core-hours per run at 2 mm "
             f"({PAPER_CORE_HOURS_2MM * len(drains):.0f} for these {len(drains)} drains) and "
@@ -137,3 +136,12 @@ def write_report(study: Study | None = None, root: Path = RESULTS, out: Path = R
     print(cost)
     print(f"wrote {shown(html_path)}, {shown(md_path)}")
     return [html_path, md_path]
+
+
+def study_cost(study, done) -> tuple[float, list]:
+    """(CPU hours, the drains) of the complete cases, each run counted once: two sweeps
+    that ask for the same drain share one run."""
+    runs = {(m.case.engine, m.case.sets): m for m in done}.values()
+    drains = [m for m in runs if m.case.sweep == study.sweeps[0].name or "stop" in " ".join(m.case.sets)]
+    return sum(m.cpu_s for m in runs) / 3600, drains
+

@@ -75,6 +75,20 @@ def test_a_slowed_last_stage_is_measured_and_found(tmp_path):
     assert reproduced is True, text
 
 
+def test_the_cost_counts_a_shared_run_once(tmp_path):
+    from powderbench.duct.report import study_cost
+    plan = study.load_study()
+    with results_under(tmp_path):
+        shipped = [c for c in study.cases(plan) if c.engine == "continuum" and c.name in
+                   ("vibrated, precessed", "10 deg, 0.1 rad/s")]
+        assert len(shipped) == 2 and shipped[0].sets == shipped[1].sets
+        _write_run(shipped[0], *_drain(2e-3, 1e-3, 1e-3, 4.5))     # cpu_s = 1 s
+        done = [m for m in (findings.measure(c) for c in study.cases(plan)) if m.ok]
+    assert len(done) >= 2 and len({m.case.sets for m in done}) == 1   # the sweeps share the run
+    cpu_h, drains = study_cost(plan, done)
+    assert math.isclose(cpu_h, 1.0 / 3600) and len(drains) == 1
+
+
 @pytest.mark.parametrize("no_flow_below_mm,expected", [(0.75, True), (None, False)])
 def test_no_flow_separation(tmp_path, no_flow_below_mm, expected):
     plan = study.load_study()
