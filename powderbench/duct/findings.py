@@ -127,10 +127,13 @@ def finding_1(measured, engine):
     if not all(m and m.ok for m in still):
         return "runs missing: " + ", ".join(f"{m.case.name} {_t(m)}" for m in still if m), None
     ratios = [m.last_stage_ratio for m in still]
-    slowed = [x > SLOWED or not math.isfinite(m.time_to_empty_s) for x, m in zip(ratios, still)]
     text = "; ".join(f"{m.case.name}: last 9% in {x:.2g} x the pseudo-steady time, empty {_t(m)}"
                      for m, x in zip(still, ratios))
-    return text, all(slowed)
+    unreached = [m.case.name for m, x in zip(still, ratios) if not math.isfinite(x)]
+    if unreached:    # a run that ends above 10% of its fill says nothing of the last stage
+        return (text + f"; the last stage (10% to 1% of the fill) was not reached in "
+                f"{' and '.join(unreached)}: not measured"), None
+    return text, all(x > SLOWED for x in ratios)
 
 
 def finding_2(measured, engine):
@@ -141,7 +144,7 @@ def finding_2(measured, engine):
     parts, ok = [], []
     for precessed, still in pairs:
         faster = _empty_time(precessed) < (1 - CHANGE) * _empty_time(still)
-        less_left = precessed.left_share < still.left_share
+        less_left = precessed.left_share < (1 - CHANGE) * still.left_share
         ok.append(faster or (not math.isfinite(still.time_to_empty_s) and less_left))
         parts.append(f"{still.case.name} {_t(still)} -> precessed {_t(precessed)}")
     return "; ".join(parts), all(ok)

@@ -75,6 +75,23 @@ def test_a_slowed_last_stage_is_measured_and_found(tmp_path):
     assert reproduced is True, text
 
 
+def test_drains_that_end_above_10_percent_leave_the_last_stage_unmeasured(tmp_path):
+    # constant-rate drains stopped at 40% of the fill: no last stage to measure (finding 1),
+    # and precession leaving 39% instead of 40% is within the 5% that counts (finding 2)
+    plan = study.load_study()
+    m0 = 2e-3
+    with results_under(tmp_path):
+        for case in study.cases(plan, sweeps=[1], engines=["continuum"]):
+            left = 0.39 if "precessed" in case.name else 0.40
+            t = np.linspace(0.0, 4.5, 400)
+            _write_run(case, t, m0 * (1 - (1 - left) * t / 4.5))
+        measured = [findings.measure(c) for c in study.cases(plan, sweeps=[1], engines=["continuum"])]
+    text, reproduced = findings.finding_1(measured, "continuum")
+    assert reproduced is None and "not measured" in text
+    text, reproduced = findings.finding_2(measured, "continuum")
+    assert reproduced is False, text
+
+
 def test_the_cost_counts_a_shared_run_once(tmp_path):
     from powderbench.duct.report import study_cost
     plan = study.load_study()
