@@ -73,7 +73,10 @@ class DemEngine(Engine):
         opening or the wall speed that reaches a bound follows from the plan's own."""
         from .plan import plan_run
         for _, case in self.variant_scenes(scene):
-            plan = plan_run(case, level, options)
+            try:
+                plan = plan_run(case, level, options)
+            except self.RefusedScene:
+                continue       # the runner refuses it itself, and records the refusal
             cutoff = SLAB_CUTOFF_DIAMETERS * plan.diameter_m
             if plan.slab_depth_m is not None and plan.slab_depth_m < cutoff:
                 raise self.RefusedScene(
