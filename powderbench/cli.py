@@ -417,10 +417,8 @@ def cmd_view(args: argparse.Namespace) -> int:
     for name in names:
         directory = run_dir(args.scene, name, args.level, args.variant)
         if args.variant and not directory.is_dir():
-            # the engines name a sweep value's runs alike, the continuum adding its
-            # vibration representation (frequency_Hz_25 -> frequency_Hz_25_wall_heat_flux)
-            near = sorted(directory.parent.glob(f"{args.variant}_*"), key=lambda p: "wall_heat_flux" not in p.name)
-            directory = near[0] if near else directory
+            near = engines.same_sweep_value(args.variant, (p.name for p in directory.parent.glob("*")))
+            directory = directory.parent / near[0] if near else directory
         found = engines.get(name).viewer_files(directory)
         if not found:
             _complain(f"ERROR {directory}: no {name} files to open (run it first: powderbench run "

@@ -205,5 +205,13 @@ def variant_names(name: str, scene: Scene) -> list[str]:
     return get(name).variants(scene)
 
 
+def same_sweep_value(variant: str, names) -> list[str]:
+    """The run folders among `names` that ran the sweep value `variant`: the engines name
+    a value's runs alike, the continuum adding its vibration representation
+    (frequency_Hz_25 -> frequency_Hz_25_wall_heat_flux); the paper's (wall heat flux) first."""
+    ours = [n for n in names if n == variant or n.startswith(f"{variant}_")]
+    return sorted(ours, key=lambda n: "wall_heat_flux" not in n)
+
+
 def code_hash(name: str) -> str:
     return get(name).code_hash()

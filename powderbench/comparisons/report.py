@@ -538,9 +538,7 @@ def surface_figure(scene_name: str, scene, root: Path, level: str, figs_dir: Pat
     continuum = engines.get("continuum")
     for dem_variant in engines.get("dem").variants(scene) or [""]:
         dem_dir = root / scene_name / "dem" / level / dem_variant
-        ours = sorted((v for v in continuum.variants(scene)
-                       if v == dem_variant or v.startswith(f"{dem_variant}_")),
-                      key=lambda v: "wall_heat_flux" not in v)
+        ours = engines.same_sweep_value(dem_variant, continuum.variants(scene))
         cases = [root / scene_name / "continuum" / level / v / "case" for v in ours]
         cases = [c for c in cases if c.is_dir()]
         if not cases or not (dem_dir / "run.json").exists():

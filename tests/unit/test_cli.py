@@ -71,3 +71,13 @@ def test_view_finds_the_continuum_run_of_a_dem_sweep_value(tmp_path, capsys):
         assert main(["view", "vibrated_bed", "--level", "standard", "--variant", "frequency_Hz_25"]) == 0
     out = capsys.readouterr().out
     assert "frequency_Hz_25_wall_heat_flux/case/case.foam" in out and "particles_..vtk" in out
+
+
+def test_a_sweep_value_finds_the_continuums_runs_of_it_the_papers_representation_first():
+    # the continuum names a frequency's runs by its vibration representation too
+    names = ["frequency_Hz_25_restitution", "frequency_Hz_250_wall_heat_flux",
+             "frequency_Hz_25_wall_heat_flux", "frequency_Hz_2"]
+    from powderbench import engines
+    assert engines.same_sweep_value("frequency_Hz_25", names) == [
+        "frequency_Hz_25_wall_heat_flux", "frequency_Hz_25_restitution"]
+    assert engines.same_sweep_value("frequency_Hz_3", names) == []
