@@ -1,0 +1,110 @@
+"""A powder file (powders/<name>.toml): the material, the one DEM parameter set every
+calibration test uses unchanged, and the tests that calibrate it.
+
+Validated like a scene: every quantity carries its unit and range, and a bad file is
+refused with field, value, range and unit before any test runs.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import tomllib
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
+
+from ..paths import REPO
+from ..scenes.errors import Problem, SceneError, problems_from_validation
+from ..scenes.quantities import fraction, positive, quantity
+
+POWDER_DIR = REPO / "powders"
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Material(_Strict):
+    solid_density_kg_m3: float = positive("kg/m3", "density of the solid material")
+    mean_diameter_m: float = positive("m", "particle diameter (monodisperse)")
+    poisson_ratio: float = quantity("1", "Poisson's ratio", gt=0, lt=0.5)
+
+
+class DemSet(_Strict):
+    youngs_modulus_Pa: float = quantity("Pa", "DEM Young's modulus (softened)", ge=5e6, le=1e11)
+    restitution: float = fraction("particle-particle restitution", inclusive_upper=True)
+    wall_restitution: float = fraction("particle-wall restitution", inclusive_upper=True)
+    sliding_friction: float = quantity("1", "particle-particle sliding friction", ge=0, le=2)
+    wall_sliding_friction: float = quantity("1", "particle-wall sliding friction", ge=0, le=2)
+    rolling_friction: float = quantity("1", "EPSD2 rolling friction", ge=0, le=1)
+    time_step_fraction: float = quantity("1", "time step / Rayleigh time", gt=0, le=0.3)
+
+
+class ChuteTests(_Strict):
+    angles_deg: list[float]
+    length_diameters: float = quantity("1", "periodic length along the flow, in diameters", ge=5, le=60)
+    width_diameters: float = quantity("1", "periodic width across the flow, in diameters", ge=3, le=60)
+    layer_diameters: float = quantity("1", "flowing layer depth at the fill packing, in diameters",
+                                      ge=4, le=60)
+    simulated_time_s: float = quantity("s", "simulated time of each angle", gt=0, le=60)
+    steady_window_s: float = quantity("s", "the last part of a run the steady flow is measured over",
+                                      gt=0, le=30)
+
+    @model_validator(mode="after")
+    def _angles(self):
+        bad = [a for a in self.angles_deg if not 0 < a < 60]
+        if bad or not self.angles_deg:
+            raise ValueError(f"angles_deg = {self.angles_deg}: allowed one or more angles in "
+                             "(0, 60) deg")
+        if self.steady_window_s >= self.simulated_time_s:
+            raise ValueError(f"steady_window_s = {self.steady_window_s} s: allowed below "
+                             f"simulated_time_s = {self.simulated_time_s} s")
+        return self
+
+
+class WallTests(_Strict):
+    angles_deg: list[float]
+    simulated_time_s: float = quantity("s", "simulated time of each angle", gt=0, le=60)
+
+    @model_validator(mode="after")
+    def _angles(self):
+        if not self.angles_deg or any(not 0 < a < 60 for a in self.angles_deg):
+            raise ValueError(f"angles_deg = {self.angles_deg}: allowed one or more angles in "
+                             "(0, 60) deg")
+        return self
+
+
+class PowderFile(_Strict):
+    name: str
+    description: str = ""
+    source: str = ""
+    material: Material
+    dem: DemSet
+    chute: ChuteTests
+    wall: WallTests
+
+
+def powder_path(name: str) -> Path:
+    path = POWDER_DIR / f"{name}.toml"
+    if not path.exists():
+        known = ", ".join(sorted(p.stem for p in POWDER_DIR.glob("*.toml")))
+        raise SceneError(name, [Problem("powder", name, f"no such powder file; shipped: {known}")])
+    return path
+
+
+def load_powder(name: str) -> PowderFile:
+    path = powder_path(name)
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as err:
+        raise SceneError(str(path), [Problem("file", str(path), f"not valid TOML: {err}")]) from None
+    try:
+        return PowderFile.model_validate(data)
+    except ValidationError as err:
+        raise SceneError(str(path), problems_from_validation(err, PowderFile)) from None
+
+
+def content_hash(*parts) -> str:
+    """Hash of validated content (pydantic models or plain data), for reuse checks."""
+    data = [p.model_dump(mode="json") if isinstance(p, BaseModel) else p for p in parts]
+    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
