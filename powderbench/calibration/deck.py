@@ -146,11 +146,10 @@ def fill_deck(powder: PowderFile, test: Test) -> str:
         "jump SELF settle",
         "label settled",
     ]
-    if test.base == "rough":
-        lines += [f"region baseR block INF INF INF INF INF {_g(BASE_DIAMETERS * d)} units box",
-                  "group base region baseR"]
-    else:
-        lines += ["group base empty"]
+    # LIGGGHTS 3.8 has no `group ... empty`: a flat base is a region below the floor
+    base_top = BASE_DIAMETERS * d if test.base == "rough" else -d
+    lines += [f"region baseR block INF INF INF INF INF {_g(base_top)} units box",
+              "group base region baseR"]
     lines += ["group flow subtract all base",
               'print "PB_SETTLED step=$(step) atoms=$(atoms) base=$(count(base)) '
               'ke_per_particle_J=$(ke/atoms)"',

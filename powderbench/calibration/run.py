@@ -133,11 +133,11 @@ def _run(powder, test, out: Path, progress, prior) -> RunRecord:
             o = supervise.run(cmd + ["-in", "in.fill", "-log", "log.fill.txt"], out, out / "screen.fill.txt",
                               on_tick=lambda: progress.show("filling and settling"))
             cpu += o.cpu_s
-            text = (out / "log.fill.txt").read_text(errors="replace") if (out / "log.fill.txt").exists() else ""
+            text = _text(out / "screen.fill.txt")
             m = re.search(r"PB_SETTLED step=(\d+) atoms=(\d+) base=(\d+)", text)
             if o.returncode != 0 or not m:
                 return _failed(powder, test, out, cpu, wall0, f"fill failed (exit {o.returncode}): "
-                               + text[-1500:])
+                               + _last_error(text))
             state = {"step0": int(m[1]), "atoms": int(m[2]), "base": int(m[3])}
             state_path.write_text(json.dumps(state))
         end = state["step0"] + deck.steps(test.simulated_time_s, dt)
@@ -162,10 +162,10 @@ def _run(powder, test, out: Path, progress, prior) -> RunRecord:
             o = supervise.run(cmd + ["-in", f"in.main.{k}", "-log", log.name], out, out / f"screen.main.{k}.txt",
                               on_tick=tick, tick_s=2.0)
             cpu += o.cpu_s
-            if o.returncode != 0 or "PB_DONE" not in log.read_text(errors="replace"):
+            screen = _text(out / f"screen.main.{k}.txt")
+            if o.returncode != 0 or "PB_DONE" not in screen:
                 return _failed(powder, test, out, cpu, wall0, f"tilted phase failed (exit {o.returncode}"
-                               + (", stalled" if o.stalled else "") + "): "
-                               + log.read_text(errors="replace")[-1500:])
+                               + (", stalled" if o.stalled else "") + "): " + _last_error(screen))
     except KeyboardInterrupt:
         rows = _thermo_rows(out)
         t = (rows.step.iloc[-1] - state.get("step0", 0)) * dt if not rows.empty else 0.0
@@ -177,6 +177,16 @@ def _run(powder, test, out: Path, progress, prior) -> RunRecord:
         progress.done(rec.message)
         raise TestInterrupted(rec.message) from None
     return _finish(powder, test, out, state, cpu, time.monotonic() - wall0, progress)
+
+
+def _text(path: Path) -> str:
+    return path.read_text(errors="replace") if path.exists() else ""
+
+
+def _last_error(text: str) -> str:
+    """LIGGGHTS's ERROR line where there is one, else the output's tail."""
+    errors = [line for line in text.splitlines() if line.startswith("ERROR")]
+    return errors[-1] if errors else text[-1500:]
 
 
 def _failed(powder, test, out, cpu, wall0, message) -> RunRecord:
