@@ -207,6 +207,36 @@ def cmd_calibrate_c0(args: argparse.Namespace) -> int:
                      args.max_runs, args.rel_tol)
 
 
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    """The powder's DEM calibration tests, the mu(I) and wall-friction fits, and the
+    calibrated powder file (powders/calibrated/<name>.toml)."""
+    from .calibration import calibrate as cal
+    from .calibration.powder import load_powder
+    from .calibration.run import TestInterrupted
+    try:
+        powder = load_powder(args.powder)
+    except SceneError as err:
+        _complain(f"INVALID {err}")
+        return 1
+    try:
+        records = cal.run_all(powder, force=args.force) if not args.report_only else \
+            cal.recorded(powder)
+    except TestInterrupted as err:
+        _complain(f"INTERRUPTED {err}")
+        return 130
+    result = cal.calibrate(powder, records)
+    failed = [r for r in records if not r.complete]
+    path = None
+    if not failed and not args.report_only:
+        path = cal.write_calibrated(result)
+    cal.print_summary(result, path)
+    report = cal.write_report(result)
+    print(f"wrote {report}")
+    for r in failed:
+        _complain(f"{r.status.upper()} {r.level}: {r.message.strip()[:300]}")
+    return 1 if failed else 0
+
+
 def cmd_compare(args: argparse.Namespace) -> int:
     from .comparisons.orchestrate import compare, compare_on_slurm
     chosen = tuple(args.engine) if args.engine else engines.NAMES
@@ -528,6 +558,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-runs", type=int, default=6)
     p.add_argument("--rel-tol", type=float, default=0.02, help="relative tolerance on the rate")
     p.set_defaults(func=cmd_calibrate_c0)
+    p = sub.add_parser("calibrate", help="a powder's DEM calibration tests (chutes on a rough base, "
+                                          "a flat wall), the mu(I) and wall-friction fits, and "
+                                          "powders/calibrated/<name>.toml")
+    p.add_argument("powder", help="a powder file's name (powders/<name>.toml)")
+    p.add_argument("--force", action="store_true", help="run every test again")
+    p.add_argument("--report-only", action="store_true",
+                   help="fit and report the tests already run (results/ or the archive); run none")
+    p.set_defaults(func=cmd_calibrate)
     p = sub.add_parser("compare", help="every scene through both engines at a level (valid results "
                                         "reused), then the report in reports/")
     p.add_argument("scenes", nargs="*", help="shipped scene names (default: all)")

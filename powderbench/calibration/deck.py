@@ -69,6 +69,17 @@ def steps(seconds: float, dt: float) -> int:
     return max(1, round(seconds / dt))
 
 
+def window_s(powder: PowderFile, test: Test) -> float:
+    """The last part of a test its steady state is measured over: the chute's window, at
+    most half the test."""
+    return min(powder.chute.steady_window_s, 0.5 * test.simulated_time_s)
+
+
+def base_top_m(powder: PowderFile, test: Test) -> float:
+    """Where the flowing layer starts: the top of the frozen particles, or the flat wall."""
+    return (BASE_DIAMETERS + 0.5) * powder.material.mean_diameter_m if test.base == "rough" else 0.0
+
+
 def _g(x: float) -> str:
     return f"{x:.10g}"
 

@@ -14,15 +14,36 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 G = 9.81
 ARREST_SPEED_FRACTION = 0.01
 STEADY_CHANGE = 0.05
 BIN_DIAMETERS = 0.5
 EDGE_DIAMETERS = 3.0
+
+
+_THERMO = re.compile(r"^\s*(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$")
+
+
+def thermo_rows(paths: list[Path]) -> pd.DataFrame:
+    """The tilted phase's thermo rows (step, atoms, u, ke, cpu) of every segment, a step
+    written twice (a resumed segment repeats its restart's step) kept once, the last."""
+    rows = {}
+    for path in paths:
+        for line in path.read_text(errors="replace").splitlines():
+            m = _THERMO.match(line)
+            if m:
+                try:
+                    rows[int(m[1])] = (int(m[2]), float(m[3]), float(m[4]), float(m[5]))
+                except ValueError:
+                    continue
+    return pd.DataFrame([(s, *v) for s, v in sorted(rows.items())],
+                        columns=["step", "atoms", "u", "ke", "cpu"])
 
 
 def status(t_s: np.ndarray, u_m_s: np.ndarray, window_s: float, diameter_m: float) -> tuple[str, float, float]:
@@ -84,3 +105,17 @@ def profile(frames: list[np.ndarray], area_m2: float, diameter_m: float, density
         "holdup_kg_m2": density_kg_m3 * held,
         "layer_diameters": h / d if math.isfinite(h) else math.nan,
     }
+
+
+def test_measures(t_s, u_m_s, frames: list[np.ndarray], window_s: float, area_m2: float,
+                  diameter_m: float, density_kg_m3: float, angle_deg: float,
+                  base_top_m: float) -> tuple[dict, dict]:
+    """(the test's measures, its depth profile z_m / phi / u_m_s) over the last window_s."""
+    kind, speed, change = status(t_s, u_m_s, window_s, diameter_m)
+    found = {"status": kind, "mean_velocity_m_s": speed, "relative_change_over_window": change,
+             "window_s": window_s, "frames": len(frames)}
+    if not frames:
+        return found, {}
+    prof = profile(frames, area_m2, diameter_m, density_kg_m3, angle_deg, base_top_m)
+    found.update({k: v for k, v in prof.items() if k not in ("z_m", "phi", "u_m_s")})
+    return found, {k: prof[k] for k in ("z_m", "phi", "u_m_s")}

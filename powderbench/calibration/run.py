@@ -22,12 +22,10 @@ from ..runs import RunRecord, archive, provenance, run_dir, supervise, write_tim
 from . import deck, measure
 from .powder import PowderFile, content_hash
 
-#: the code a calibration result depends on: this package and the DEM's physics rules
+#: the code a calibration result depends on: the decks, the measures and the DEM's physics
+#: rules (this module starts, resumes and records runs, and makes no result)
 CODE_FILES = ("powderbench/calibration/deck.py", "powderbench/calibration/measure.py",
-              "powderbench/calibration/run.py", "powderbench/dem/physics.py")
-
-_THERMO = re.compile(r"^\s*(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$")
-
+              "powderbench/dem/physics.py")
 
 class TestInterrupted(KeyboardInterrupt):
     pass
@@ -53,18 +51,8 @@ def _same(rec: RunRecord, powder: PowderFile, test: deck.Test) -> bool:
 
 
 def _thermo_rows(directory: Path) -> pd.DataFrame:
-    rows = {}
-    for log in sorted(directory.glob("log.main.*.txt")):
-        for line in log.read_text(errors="replace").splitlines():
-            m = _THERMO.match(line)
-            if m:
-                try:
-                    rows[int(m[1])] = (int(m[2]), float(m[3]), float(m[4]), float(m[5]))
-                except ValueError:
-                    continue
-    frame = pd.DataFrame([(s, *v) for s, v in sorted(rows.items())],
-                         columns=["step", "atoms", "u", "ke", "cpu"])
-    return frame
+    # the screen files, line-buffered (LIGGGHTS's log files are block-buffered)
+    return measure.thermo_rows(sorted(directory.glob("screen.main.*.txt")))
 
 
 def _newest_restart(directory: Path) -> tuple[str, int] | None:
@@ -205,16 +193,14 @@ def _finish(powder: PowderFile, test: deck.Test, out: Path, state: dict, cpu: fl
     series = pd.DataFrame({"t_s": t, "mean_velocity_m_s": rows.u.to_numpy(),
                            "kinetic_energy_J": rows.ke.to_numpy()})
     write_timeseries(out, series)
-    kind, speed, change = measure.status(t, rows.u.to_numpy(), powder.chute.steady_window_s
-                                         if test.base == "rough" else min(powder.chute.steady_window_s,
-                                                                          0.5 * test.simulated_time_s), d)
     lx, ly, _ = deck.box_m(powder)
-    window_from = state["step0"] + deck.steps(test.simulated_time_s - powder.chute.steady_window_s, dt)
+    window_s = deck.window_s(powder, test)
+    window_from = state["step0"] + deck.steps(test.simulated_time_s - window_s, dt)
     frames = [measure.read_frame(p) for p in sorted((out / "dumps").glob("flow.*.dump"))
               if int(p.name.split(".")[1]) >= window_from]
-    base_top = (deck.BASE_DIAMETERS + 0.5) * d if test.base == "rough" else 0.0
-    prof = measure.profile(frames, lx * ly, d, powder.material.solid_density_kg_m3, test.angle_deg,
-                           base_top) if frames else {}
+    found, prof = measure.test_measures(t, rows.u.to_numpy(), frames, window_s, lx * ly, d,
+                                        powder.material.solid_density_kg_m3, test.angle_deg,
+                                        deck.base_top_m(powder, test))
     rec = _record(powder, test, "complete")
     rec.steps = int(rows.step.iloc[-1] - state["step0"]) if not rows.empty else 0
     rec.simulated_s = float(t[-1]) if len(t) else 0.0
@@ -224,13 +210,12 @@ def _finish(powder: PowderFile, test: deck.Test, out: Path, state: dict, cpu: fl
         "test": {"base": test.base, "angle_deg": test.angle_deg, "mu": math.tan(math.radians(test.angle_deg))},
         "dem": {**powder.dem.model_dump(), "diameter_m": d, "time_step_s": dt,
                 "base_particles": state["base"], "box_m": [lx, ly, deck.box_m(powder)[2]]},
-        "measures": {"status": kind, "mean_velocity_m_s": speed, "relative_change_over_window": change,
-                     "steady_window_s": powder.chute.steady_window_s, "frames": len(frames),
-                     **{k: v for k, v in prof.items() if k not in ("z_m", "phi", "u_m_s")}},
-        "profile": {k: prof[k] for k in ("z_m", "phi", "u_m_s")} if prof else {},
+        "measures": found,
+        "profile": prof,
         "rules": {"status": measure.__doc__.split("\n\n")[1].strip()},
     }
     rec.write(out)
-    progress.done(f"{kind}: mean speed {speed:.3g} m/s" + (
-        f", I = {prof['inertial_number']:.3g} +- {prof['inertial_number_sd']:.2g}" if prof else ""))
+    progress.done(f"{found['status']}: mean speed {found['mean_velocity_m_s']:.3g} m/s, "
+                  f"I = {found.get('inertial_number', math.nan):.3g} +- "
+                  f"{found.get('inertial_number_sd', math.nan):.2g}")
     return rec

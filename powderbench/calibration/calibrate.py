@@ -1,0 +1,211 @@
+"""`powderbench calibrate POWDER`: run the powder's DEM tests (reused when done, resumed
+when interrupted), fit mu(I) and the wall friction angle, and write the calibrated
+powder (powders/calibrated/<name>.toml) that scenes name, with its provenance.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..paths import REPO, shown
+from ..runs import RunRecord, provenance
+from . import deck, fit, run
+from .powder import PowderFile
+
+CALIBRATED_DIR = REPO / "powders" / "calibrated"
+
+
+@dataclass
+class Calibration:
+    powder: PowderFile
+    chutes: list[RunRecord]
+    walls: list[RunRecord]
+    mu_I: fit.MuIFit | None
+    mu_I_refusal: str
+    wall: fit.WallFriction
+
+    @property
+    def cpu_s(self) -> float:
+        return sum(r.cpu_s for r in self.chutes + self.walls)
+
+
+def tests_of(powder: PowderFile) -> list[deck.Test]:
+    """Wall tests first (short), then the chutes, each in the file's order."""
+    return [deck.Test("flat", a, powder.wall.simulated_time_s) for a in powder.wall.angles_deg] + \
+        [deck.Test("rough", a, powder.chute.simulated_time_s) for a in powder.chute.angles_deg]
+
+
+def run_all(powder: PowderFile, force: bool = False) -> list[RunRecord]:
+    return [run.run_test(powder, t, force=force) for t in tests_of(powder)]
+
+
+def measures(rec: RunRecord) -> dict:
+    return rec.extra.get("measures", {}) if rec.complete else {}
+
+
+def calibrate(powder: PowderFile, records: list[RunRecord]) -> Calibration:
+    walls = [r for r in records if r.extra.get("test", {}).get("base") == "flat"]
+    chutes = [r for r in records if r.extra.get("test", {}).get("base") == "rough"]
+    steady = [r for r in chutes if measures(r).get("status") == "steady"]
+    try:
+        mu_I = fit.fit_mu_I([r.extra["test"]["mu"] for r in steady],
+                            [measures(r)["inertial_number"] for r in steady],
+                            [measures(r)["inertial_number_sd"] for r in steady])
+        refusal = ""
+    except fit.FitRefused as err:
+        mu_I, refusal = None, str(err)
+    done = [r for r in walls if r.complete]
+    wall = fit.wall_friction([r.extra["test"]["angle_deg"] for r in done],
+                             [measures(r).get("status") == "arrested" for r in done])
+    return Calibration(powder, chutes, walls, mu_I, refusal, wall)
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        if isinstance(v, float) and not math.isfinite(v):
+            return '"nan"'
+        return repr(v)
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    return '"' + str(v).replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def calibrated_text(c: Calibration) -> str:
+    """The calibrated powder: what scenes take (rheology, wall), with the uncertainty and
+    the provenance (the runs, the commit, the fit) beside it."""
+    commit, clean = provenance.git_state()
+    lines = [f"# written by `powderbench calibrate {c.powder.name}`; do not edit (rerun it)",
+             f'name = "{c.powder.name}"', f'powder_file = "powders/{c.powder.name}.toml"', ""]
+    if c.mu_I is not None:
+        f_ = c.mu_I
+        lines += ["[rheology]", 'closure = "muI"',
+                  f"mu_s = {f_.mu_s!r}", f"mu_2 = {f_.mu_2!r}", f"I0 = {f_.I0!r}",
+                  f'source = "powderbench calibrate {c.powder.name}: DEM chutes, {f_.points} steady '
+                  f'angles, commit {commit[:12]}"', "",
+                  "[rheology.standard_error]",
+                  f"mu_s = {f_.mu_s_se!r}", f"mu_2 = {f_.mu_2_se!r}", f"I0 = {f_.I0_se!r}",
+                  f"chi2_per_dof = {f_.chi2_per_dof!r}", ""]
+    else:
+        lines += [f"# no mu(I): {c.mu_I_refusal}", ""]
+    w = c.wall
+    if math.isfinite(w.angle_deg):
+        lines += ["[wall]", f"friction_angle_deg = {w.angle_deg!r}",
+                  f"half_bracket_deg = {w.half_bracket_deg!r}", ""]
+    else:
+        lines += [f"# no wall friction angle: at rest up to {w.at_rest_deg}, sliding from "
+                  f"{w.sliding_deg} deg (consistent: {w.consistent})", ""]
+    lines += ["[provenance]", f'commit = "{commit}"', f"tree_clean = {_toml_value(bool(clean))}",
+              f'code_hash = "{run.code_hash()}"',
+              f'fit = "{fit.__name__}: scipy.optimize.curve_fit of I(mu), sigma = spread of I over the layer"',
+              f"cpu_s = {c.cpu_s!r}",
+              "runs = " + _toml_value([f"{r.level} {r.status} commit {r.commit[:12]}"
+                                       for r in c.walls + c.chutes]), ""]
+    return "\n".join(lines)
+
+
+def write_calibrated(c: Calibration, directory: Path = CALIBRATED_DIR) -> Path:
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / f"{c.powder.name}.toml"
+    path.write_text(calibrated_text(c))
+    return path
+
+
+def summary_lines(c: Calibration) -> list[str]:
+    out = [f"# Calibration of {c.powder.name}", "",
+           f"DEM tests: {len(c.walls)} flat-wall and {len(c.chutes)} rough-base angles, "
+           f"{c.cpu_s / 3600:.2f} CPU-hours on this machine.", "",
+           "| test | angle (deg) | tan(angle) | status | mean speed (m/s) | I | sd of I | layer (d) | CPU (s) |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for r in c.walls + c.chutes:
+        m = measures(r)
+        t = r.extra.get("test", {})
+        out.append(f"| {r.level} | {t.get('angle_deg', '?')} | {t.get('mu', math.nan):.3f} | "
+                   f"{m.get('status', r.status)} | {m.get('mean_velocity_m_s', math.nan):.3g} | "
+                   f"{m.get('inertial_number', math.nan):.3g} | {m.get('inertial_number_sd', math.nan):.2g} | "
+                   f"{m.get('layer_diameters', math.nan):.1f} | {r.cpu_s:.0f} |")
+    out.append("")
+    if c.mu_I is not None:
+        f_ = c.mu_I
+        out.append(f"mu(I): mu_s = {f_.mu_s:.3f} +- {f_.mu_s_se:.3f}, mu_2 = {f_.mu_2:.3f} +- "
+                   f"{f_.mu_2_se:.3f}, I0 = {f_.I0:.3f} +- {f_.I0_se:.3f} (standard errors; "
+                   f"{f_.points} steady angles, chi2/dof {f_.chi2_per_dof:.2f}).")
+    else:
+        out.append(f"mu(I): not fitted. {c.mu_I_refusal}.")
+    w = c.wall
+    out.append(f"Wall friction angle: {w.angle_deg:.1f} +- {w.half_bracket_deg:.1f} deg (at rest "
+               f"up to {w.at_rest_deg} deg, sliding from {w.sliding_deg} deg)." if math.isfinite(w.angle_deg)
+               else f"Wall friction angle: not bracketed (at rest up to {w.at_rest_deg}, sliding from "
+                    f"{w.sliding_deg} deg).")
+    return out
+
+
+def print_summary(c: Calibration, path: Path | None) -> None:
+    print("\n".join(summary_lines(c)))
+    if path is not None:
+        print(f"wrote {shown(path)}")
+
+
+def recorded(powder: PowderFile) -> list[RunRecord]:
+    """The tests' records as they stand, running none: results/ first, else the archive
+    (the current one of the two; a missing test is recorded as 'refused' to say so)."""
+    from ..runs import archive
+    out = []
+    for t in tests_of(powder):
+        here = run.test_dir(powder, t)
+        twin = archive.root() / here.relative_to(archive.RESULTS) if here.is_relative_to(archive.RESULTS) else None
+        found = None
+        for d in (here, twin):
+            if d is not None and (d / "run.json").exists():
+                rec = RunRecord.read(d)
+                if rec.complete and run._same(rec, powder, t):
+                    found = rec
+                    break
+        out.append(found or run._record(powder, t, "refused",
+                                        f"not run (or stale): powderbench calibrate {powder.name}"))
+    return out
+
+
+def write_report(c: Calibration) -> Path:
+    """reports/calibration-<name>.md and its figure: the measured (I, mu) points with the
+    fitted law, and the steady chutes' velocity profiles."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from ..paths import REPORTS
+    REPORTS.mkdir(parents=True, exist_ok=True)
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+    for r in c.chutes:
+        m = measures(r)
+        if m.get("status") != "steady":
+            continue
+        a.errorbar(m["inertial_number"], r.extra["test"]["mu"], xerr=m["inertial_number_sd"], fmt="o",
+                   color="C0")
+        p = r.extra.get("profile", {})
+        if p:
+            d = r.extra["dem"]["diameter_m"]
+            b.plot(p["u_m_s"], np.array(p["z_m"]) / d, label=f"{r.extra['test']['angle_deg']:g} deg")
+    if c.mu_I is not None:
+        I = np.logspace(-3, 0.3, 200)
+        a.plot(I, fit.mu_of_I(I, c.mu_I.mu_s, c.mu_I.mu_2, c.mu_I.I0), "k-",
+               label=f"fit: mu_s {c.mu_I.mu_s:.3f}, mu_2 {c.mu_I.mu_2:.3f}, I0 {c.mu_I.I0:.3f}")
+        a.legend(fontsize=8)
+    a.set_xscale("log")
+    a.set_xlabel("inertial number I (DEM profile)")
+    a.set_ylabel("mu = tan(angle)")
+    a.set_title(f"{c.powder.name}: steady chutes")
+    b.set_xlabel("u (m/s)")
+    b.set_ylabel("z / d")
+    b.set_title("velocity profiles (steady window)")
+    if b.lines:
+        b.legend(fontsize=8)
+    fig.tight_layout()
+    png = REPORTS / f"calibration-{c.powder.name}.png"
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    md = REPORTS / f"calibration-{c.powder.name}.md"
+    md.write_text("\n".join(summary_lines(c) + ["", f"![mu(I)]({png.name})", ""]))
+    return md
