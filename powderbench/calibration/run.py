@@ -76,8 +76,11 @@ def _record(powder: PowderFile, test: deck.Test, status: str, message: str = "")
                      target_simulated_s=test.simulated_time_s)
 
 
-def run_test(powder: PowderFile, test: deck.Test, force: bool = False, show: bool = True) -> RunRecord:
-    """Run (or reuse, or resume) one test; the record, complete or failed."""
+def run_test(powder: PowderFile, test: deck.Test, force: bool = False, show: bool = True,
+             interrupt_after_s: float | None = None) -> RunRecord:
+    """Run (or reuse, or resume) one test; the record, complete or failed.
+    `interrupt_after_s`: stop as Ctrl-C would once the tilted phase has passed that
+    simulated time (the resume test)."""
     out = test_dir(powder, test)
     out.mkdir(parents=True, exist_ok=True)
     progress = supervise.Progress(f"calibration {powder.name} {test.name}", enabled=show)
@@ -102,10 +105,10 @@ def run_test(powder: PowderFile, test: deck.Test, force: bool = False, show: boo
             for f in list(out.glob("log.*.txt")) + list(out.glob("in.*")) + [out / "state.json"]:
                 f.unlink(missing_ok=True)
         prior = (previous.cpu_s, previous.wall_s) if same and previous is not None else (0.0, 0.0)
-        return _run(powder, test, out, progress, prior)
+        return _run(powder, test, out, progress, prior, interrupt_after_s)
 
 
-def _run(powder, test, out: Path, progress, prior) -> RunRecord:
+def _run(powder, test, out: Path, progress, prior, interrupt_after_s=None) -> RunRecord:
     dt = deck.time_step_s(powder)
     (out / "restart").mkdir(exist_ok=True)
     (out / "dumps").mkdir(exist_ok=True)
@@ -142,6 +145,9 @@ def _run(powder, test, out: Path, progress, prior) -> RunRecord:
                     progress.show("tilting")
                     return None
                 t = (rows.step.iloc[-1] - state["step0"]) * dt
+                if interrupt_after_s is not None and t >= interrupt_after_s and \
+                        _newest_restart(out) is not None:
+                    raise KeyboardInterrupt
                 progress.show(f"t = {t:.3g} / {test.simulated_time_s:g} s, mean speed "
                               f"{rows.u.iloc[-1]:.3g} m/s, ETA "
                               f"{supervise.eta_text(t - (at - state['step0']) * dt, test.simulated_time_s - (at - state['step0']) * dt, time.monotonic() - started)}")

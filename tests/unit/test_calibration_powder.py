@@ -1,0 +1,48 @@
+"""Powder files are validated like scenes: the shipped one loads, a bad one is refused
+before any test runs, naming field, value, allowed range and unit."""
+import tomllib
+
+import pytest
+
+from powderbench.calibration import calibrate, deck
+from powderbench.calibration.powder import POWDER_DIR, PowderFile, load_powder
+from powderbench.scenes import SceneError
+from powderbench.scenes.errors import problems_from_validation
+from pydantic import ValidationError
+
+
+def _data():
+    return tomllib.loads((POWDER_DIR / "glass_beads_3mm.toml").read_text())
+
+
+def test_the_shipped_powder_loads_and_plans_its_tests():
+    p = load_powder("glass_beads_3mm")
+    tests = calibrate.tests_of(p)
+    assert [t.base for t in tests].count("rough") == len(p.chute.angles_deg) >= 4
+    assert len({t.name for t in tests}) == len(tests)
+    # the layer the deck pours is the file's depth: count x particle volume / (area x packing)
+    d = p.material.mean_diameter_m
+    lx, ly, _ = deck.box_m(p)
+    depth = deck.particle_count(p) * 3.14159265 / 6 * d ** 3 / (lx * ly * deck.FILL_PACKING) / d
+    assert depth == pytest.approx(p.chute.layer_diameters + deck.BASE_DIAMETERS, rel=0.01)
+
+
+def test_an_unknown_powder_names_the_shipped_ones():
+    with pytest.raises(SceneError, match="glass_beads_3mm"):
+        load_powder("no_such_powder")
+
+
+@pytest.mark.parametrize("table,key,value,words", [
+    ("dem", "youngs_modulus_Pa", 1e3, ["youngs_modulus_Pa", "1000", "Pa"]),
+    ("dem", "time_step_fraction", 0.5, ["time_step_fraction", "0.5", "0.3"]),
+    ("chute", "angles_deg", [25.0, 70.0], ["angles_deg", "70", "(0, 60) deg"]),
+    ("chute", "steady_window_s", 20.0, ["steady_window_s", "20", "simulated_time_s"]),
+])
+def test_a_bad_value_is_refused_with_field_value_range_and_unit(table, key, value, words):
+    data = _data()
+    data[table][key] = value
+    with pytest.raises(ValidationError) as err:
+        PowderFile.model_validate(data)
+    text = " ".join(str(p) for p in problems_from_validation(err.value, PowderFile))
+    for w in words:
+        assert w in text, text
