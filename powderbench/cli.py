@@ -226,6 +226,8 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
         return 130
     result = cal.calibrate(powder, records)
     failed = [r for r in records if not r.complete]
+    if not failed and not args.report_only and not args.no_continuum:
+        cal.check_continuum(result, force=args.force)
     path = None
     if not failed and not args.report_only:
         path = cal.write_calibrated(result)
@@ -565,6 +567,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="run every test again")
     p.add_argument("--report-only", action="store_true",
                    help="fit and report the tests already run (results/ or the archive); run none")
+    p.add_argument("--no-continuum", action="store_true",
+                   help="skip the continuum's run of the steady chutes with the fitted mu(I)")
     p.set_defaults(func=cmd_calibrate)
     p = sub.add_parser("compare", help="every scene through both engines at a level (valid results "
                                         "reused), then the report in reports/")

@@ -24,10 +24,12 @@ class Calibration:
     mu_I: fit.MuIFit | None
     mu_I_refusal: str
     wall: fit.WallFriction
+    checks: list[dict] = None     # the continuum's run of each steady chute (check_continuum)
 
     @property
     def cpu_s(self) -> float:
-        return sum(r.cpu_s for r in self.chutes + self.walls)
+        return sum(r.cpu_s for r in self.chutes + self.walls) + \
+            sum(r["cpu_s"] for r in self.checks or [])
 
 
 def tests_of(powder: PowderFile) -> list[deck.Test]:
@@ -59,6 +61,42 @@ def calibrate(powder: PowderFile, records: list[RunRecord]) -> Calibration:
     wall = fit.wall_friction([r.extra["test"]["angle_deg"] for r in done],
                              [measures(r).get("status") == "arrested" for r in done])
     return Calibration(powder, chutes, walls, mu_I, refusal, wall)
+
+
+#: the continuum's depth-averaged velocity must be within this of the DEM's (issue 16)
+CHECK_TOLERANCE = 0.10
+
+
+def rheology_of(c: Calibration) -> dict:
+    f_ = c.mu_I
+    return {"mu_s": f_.mu_s, "mu_2": f_.mu_2, "I0": f_.I0,
+            "source": f"powderbench calibrate {c.powder.name}"}
+
+
+def check_continuum(c: Calibration, force: bool = False) -> list[dict]:
+    """Each steady DEM chute through the continuum with the fitted mu(I), at the DEM
+    layer's hold-up and bulk packing: (angle, DEM and continuum depth-averaged velocity,
+    their ratio, within CHECK_TOLERANCE)."""
+    from .continuum_chute import run_chute
+    rows = []
+    if c.mu_I is None:
+        return rows
+    for r in c.chutes:
+        m = measures(r)
+        if m.get("status") != "steady":
+            continue
+        angle = r.extra["test"]["angle_deg"]
+        rec = run_chute(c.powder, rheology_of(c), angle, m["holdup_kg_m2"], m["phi_bulk"],
+                        c.powder.chute.continuum_time_s, c.powder.chute.steady_window_s, force=force)
+        u_c = rec.extra.get("mean_velocity_m_s", math.nan) if rec.complete else math.nan
+        u_d = m["mean_velocity_m_s"]
+        ratio = u_c / u_d if u_d else math.nan
+        rows.append({"angle_deg": angle, "dem_m_s": u_d, "continuum_m_s": u_c, "ratio": ratio,
+                     "continuum_change_over_window": rec.extra.get("relative_change_over_window", math.nan),
+                     "within": bool(abs(ratio - 1) <= CHECK_TOLERANCE), "status": rec.status,
+                     "cpu_s": rec.cpu_s, "message": rec.message[:300]})
+    c.checks = rows
+    return rows
 
 
 def _toml_value(v) -> str:
@@ -97,6 +135,11 @@ def calibrated_text(c: Calibration) -> str:
     else:
         lines += [f"# no wall friction angle: at rest up to {w.at_rest_deg}, sliding from "
                   f"{w.sliding_deg} deg (consistent: {w.consistent})", ""]
+    if c.checks:
+        ok = all(r["within"] for r in c.checks)
+        lines += ["[check]", f"tolerance = {CHECK_TOLERANCE!r}", f"passed = {_toml_value(ok)}",
+                  "angles_deg = " + _toml_value([r["angle_deg"] for r in c.checks]),
+                  "ratio_continuum_to_dem = " + _toml_value([r["ratio"] for r in c.checks]), ""]
     lines += ["[provenance]", f'commit = "{commit}"', f"tree_clean = {_toml_value(bool(clean))}",
               f'code_hash = "{run.code_hash()}"',
               f'fit = "{fit.__name__}: scipy.optimize.curve_fit of I(mu), sigma = spread of I over the layer"',
@@ -139,6 +182,15 @@ def summary_lines(c: Calibration) -> list[str]:
                f"up to {w.at_rest_deg} deg, sliding from {w.sliding_deg} deg)." if math.isfinite(w.angle_deg)
                else f"Wall friction angle: not bracketed (at rest up to {w.at_rest_deg}, sliding from "
                     f"{w.sliding_deg} deg).")
+    if c.checks:
+        out += ["", f"The fit checked where it was made: each steady chute through the continuum with "
+                    f"the fitted mu(I) (depth-averaged velocity, within {CHECK_TOLERANCE:.0%} of the DEM's?)", "",
+                "| angle (deg) | DEM (m/s) | continuum (m/s) | ratio | continuum still changing by | within? |",
+                "|---|---|---|---|---|---|"]
+        for r in c.checks:
+            out.append(f"| {r['angle_deg']:g} | {r['dem_m_s']:.3g} | {r['continuum_m_s']:.3g} | "
+                       f"{r['ratio']:.3f} | {r['continuum_change_over_window']:+.1%} | "
+                       f"{'yes' if r['within'] else 'no'} |")
     return out
 
 

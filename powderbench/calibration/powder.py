@@ -49,6 +49,8 @@ class ChuteTests(_Strict):
     simulated_time_s: float = quantity("s", "simulated time of each angle", gt=0, le=60)
     steady_window_s: float = quantity("s", "the last part of a run the steady flow is measured over",
                                       gt=0, le=30)
+    continuum_time_s: float = quantity("s", "simulated time of the continuum's run of each steady "
+                                       "chute (the fit's check)", default=8.0, gt=0, le=60)
 
     @model_validator(mode="after")
     def _angles(self):

@@ -1,0 +1,57 @@
+"""The continuum's calibration chute in real twoPhaseEulerFoam runs (about 15 s of CPU
+each): a periodic layer on a rough base driven along the slope by pbSlopeForce, with
+Jop, Forterre & Pouliquen's (2006) glass-bead mu(I) (mu_s 0.382, mu_2 0.643, I0 0.279).
+
+- At 15 deg (tan 0.27 < mu_s) mu(I) stops the layer: released from the fill's uniform
+  packing it first slides (no frictional stress until it shears), then decelerates, to
+  under half its peak speed within 0.3 s. It does not stop dead: the frictional
+  viscosity is capped (maxNut), so a layer below mu_s creeps.
+- At 40 deg (tan 0.84 > mu_2) no steady flow exists: the layer accelerates at least at
+  half the Coulomb rate g (sin - mu_2 cos) = 1.47 m/s2 (half: its shear still builds up
+  from rest over the first tenth of a second).
+- The run is periodic: the mass in the domain stays the fill's (no patch drains it).
+"""
+import math
+
+import pytest
+
+from powderbench.calibration import continuum_chute as cc
+from powderbench.calibration.powder import load_powder
+from powderbench.runs import read_timeseries
+
+JOP = {"mu_s": 0.382, "mu_2": 0.643, "I0": 0.279, "source": "Jop et al. 2006"}
+TIME_S = 0.3
+
+
+@pytest.fixture(scope="module")
+def beads():
+    return load_powder("glass_beads_3mm")
+
+
+def _run(beads, angle):
+    return cc.run_chute(beads, JOP, angle, holdup_kg_m2=40.0, packing=0.58,
+                        simulated_time_s=TIME_S, window_s=0.05, force=True)
+
+
+def test_below_mu_s_the_layer_is_stopped(beads):
+    rec = _run(beads, 15.0)
+    assert rec.complete, rec.message
+    ts = read_timeseries(cc.run_dir(f"calibration/{beads.name}", "continuum", "chute_15deg"))
+    u = ts.mean_velocity_m_s
+    assert u.iloc[-1] < 0.5 * u.max()
+    last = ts[ts.t_s >= TIME_S - 0.1].mean_velocity_m_s
+    assert last.iloc[-1] < last.iloc[0]
+    assert rec.extra["mass_balance_error"] < 1e-3
+
+
+def test_above_mu_2_the_layer_accelerates_and_keeps_its_mass(beads):
+    rec = _run(beads, 40.0)
+    assert rec.complete, rec.message
+    ts = read_timeseries(cc.run_dir(f"calibration/{beads.name}", "continuum", "chute_40deg"))
+    th = math.radians(40.0)
+    coulomb = 9.81 * (math.sin(th) - JOP["mu_2"] * math.cos(th))
+    late = ts[ts.t_s >= 0.1]
+    accel = (late.mean_velocity_m_s.iloc[-1] - late.mean_velocity_m_s.iloc[0]) / \
+        (late.t_s.iloc[-1] - late.t_s.iloc[0])
+    assert accel > 0.5 * coulomb
+    assert rec.extra["mass_balance_error"] < 1e-3
