@@ -40,8 +40,12 @@ def test_dir(powder: PowderFile, test: deck.Test) -> Path:
 
 
 def test_hash(powder: PowderFile, test: deck.Test) -> str:
+    # the layer's box and the measuring window make a DEM result; the angle lists and the
+    # continuum's check time do not
+    layer = ("length_diameters", "width_diameters", "layer_diameters", "simulated_time_s",
+             "steady_window_s")
     return content_hash(powder.material, powder.dem,
-                        {k: v for k, v in powder.chute.model_dump().items() if k != "angles_deg"},
+                        {k: v for k, v in powder.chute.model_dump().items() if k in layer},
                         {"base": test.base, "angle_deg": test.angle_deg,
                          "simulated_time_s": test.simulated_time_s})
 
