@@ -8,12 +8,12 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..paths import REPO, shown
+from ..paths import shown
 from ..runs import RunRecord, provenance
 from . import deck, fit, run
 from .powder import PowderFile
 
-CALIBRATED_DIR = REPO / "powders" / "calibrated"
+from ..scenes.schema import CALIBRATED_DIR  # noqa: E402  (the schema reads it)
 
 
 @dataclass
@@ -39,7 +39,23 @@ def tests_of(powder: PowderFile) -> list[deck.Test]:
 
 
 def run_all(powder: PowderFile, force: bool = False) -> list[RunRecord]:
-    return [run.run_test(powder, t, force=force) for t in tests_of(powder)]
+    """Every test, each archived as it completes (benchmarks/calibration/<powder>/dem/),
+    so that an interrupted calibration keeps what it finished."""
+    out = []
+    for t in tests_of(powder):
+        rec = run.run_test(powder, t, force=force)
+        archive_one(run.test_dir(powder, t), run.stale)
+        out.append(rec)
+    return out
+
+
+def archive_one(directory: Path, stale) -> None:
+    from ..runs import archive
+    if archive.for_results(archive.RESULTS) is None or not directory.is_relative_to(archive.RESULTS):
+        return          # a results root of the caller's own (tests) keeps its runs
+    o = archive.archive_run(directory, archive.RESULTS, stale=stale)
+    if o.action == "refused":
+        print(f"not archived {shown(directory)}: {o.why}")
 
 
 def measures(rec: RunRecord) -> dict:
@@ -88,6 +104,9 @@ def check_continuum(c: Calibration, force: bool = False) -> list[dict]:
         angle = r.extra["test"]["angle_deg"]
         rec = run_chute(c.powder, rheology_of(c), angle, m["holdup_kg_m2"], m["phi_bulk"],
                         c.powder.chute.continuum_time_s, c.powder.chute.steady_window_s, force=force)
+        from . import continuum_chute
+        archive_one(continuum_chute.run_dir(f"calibration/{c.powder.name}", "continuum",
+                                            f"chute_{angle:g}deg"), continuum_chute.stale)
         u_c = rec.extra.get("mean_velocity_m_s", math.nan) if rec.complete else math.nan
         u_d = m["mean_velocity_m_s"]
         ratio = u_c / u_d if u_d else math.nan
@@ -216,7 +235,7 @@ def recorded(powder: PowderFile) -> list[RunRecord]:
                     found = rec
                     break
         out.append(found or run._record(powder, t, "refused",
-                                        f"not run (or stale): powderbench calibrate {powder.name}"))
+                                        f"not run yet (or stale): run powderbench calibrate {powder.name}"))
     return out
 
 

@@ -30,7 +30,7 @@ from ..continuum.case import CaseSpec, _write, write_case, write_fill
 from ..continuum.foam import fatal_message, run_utility, solver_version
 from ..continuum.mesh import Block2D, MeshPlan, block_mesh_dict
 from ..continuum.runner import plan_fill, run_solver
-from ..runs import RunRecord, provenance, run_dir, supervise, write_timeseries
+from ..runs import RunRecord, archive, provenance, run_dir, supervise, write_timeseries
 from ..scenes import scene_hash, select_models
 from ..scenes.loading import parse_scene
 from .powder import PowderFile
@@ -55,6 +55,12 @@ def code_hash() -> str:
     from ..paths import REPO
     return provenance.source_hash([REPO / f for f in CODE_FILES]) + "+" + \
         provenance.engine_code_hash("continuum")
+
+
+def stale(rec: RunRecord) -> str:
+    """'' when a continuum chute was made by the code checked out now."""
+    return "" if rec.code_hash == code_hash() else \
+        f"continuum or chute code changed since the run (code hash {rec.code_hash}; now {code_hash()})"
 
 
 def chute_scene(powder: PowderFile, rheology: dict, angle_deg: float, holdup_kg_m2: float,
@@ -163,11 +169,15 @@ def run_chute(powder: PowderFile, rheology: dict, angle_deg: float, holdup_kg_m2
                        level=f"chute_{angle_deg:g}deg", code_hash=code_hash(),
                        target_simulated_s=simulated_time_s,
                        models=[c.__dict__ for c in select_models(scene).for_engine("continuum")])
+    def same(rec: RunRecord) -> bool:
+        return (rec.scene_hash, rec.code_hash) == (record.scene_hash, record.code_hash)
     if (out / "run.json").exists() and not force:
         previous = RunRecord.read(out)
-        if previous.complete and (previous.scene_hash, previous.code_hash) == \
-                (record.scene_hash, record.code_hash):
+        if previous.complete and same(previous):
             return previous
+    archived = None if force else archive.reuse(out, same)
+    if archived is not None:
+        return archived
     library_ready()
     with supervise.run_lock(out):
         case = out / "case"

@@ -35,6 +35,12 @@ def code_hash() -> str:
     return provenance.source_hash([REPO / f for f in CODE_FILES])
 
 
+def stale(rec: RunRecord) -> str:
+    """'' when a calibration test was made by the calibration code checked out now."""
+    return "" if rec.code_hash == code_hash() else \
+        f"calibration code changed since the run (code hash {rec.code_hash}; now {code_hash()})"
+
+
 def test_dir(powder: PowderFile, test: deck.Test) -> Path:
     return run_dir(f"calibration/{powder.name}", "dem", test.name)
 

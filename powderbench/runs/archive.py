@@ -250,8 +250,10 @@ class Outcome:
     why: str = ""
 
 
-def refusal(rec: RunRecord, allow_dirty: bool) -> str:
-    """Why a run may not be archived ('' when it may)."""
+def refusal(rec: RunRecord, allow_dirty: bool,
+            stale: Callable[[RunRecord], str] | None = None) -> str:
+    """Why a run may not be archived ('' when it may). `stale` is the currency rule of a
+    run that is not a scene's (e.g. a calibration test's); the scenes' by default."""
     if rec.status != "complete":
         return f"status {rec.status}: only complete runs are archived" + \
             (f" ({rec.message.strip().splitlines()[0][:200]})" if rec.message.strip() else "")
@@ -259,7 +261,7 @@ def refusal(rec: RunRecord, allow_dirty: bool) -> str:
         state = "unknown (run.json has no commit)" if rec.tree_clean is None else "dirty"
         return (f"tree {state} at the run (commit {rec.commit or 'unknown'}): rerun from a "
                 "clean commit, or pass --allow-dirty (recorded in the archived run.json)")
-    why = currency(rec)
+    why = (stale or currency)(rec)
     if why:
         return f"stale: {why}; rerun it before archiving"
     return ""
@@ -271,14 +273,16 @@ def _without_stamp(rec: RunRecord) -> dict:
     return data
 
 
-def archive_run(directory: Path, results_root: Path = RESULTS, allow_dirty: bool = False) -> Outcome:
+def archive_run(directory: Path, results_root: Path = RESULTS, allow_dirty: bool = False,
+                stale: Callable[[RunRecord], str] | None = None) -> Outcome:
     """Copy one results/ run into the archive: timeseries.csv decimated, run.json with
-    `archive` = when, from where, at which commit, whether --allow-dirty, the rows kept."""
+    `archive` = when, from where, at which commit, whether --allow-dirty, the rows kept.
+    `stale`: the currency rule of a run that is not a scene's (refusal())."""
     try:
         rec = RunRecord.read(directory)
     except (OSError, ValueError, TypeError) as err:
         return Outcome(directory, None, "refused", f"run.json unreadable: {err}")
-    why = refusal(rec, allow_dirty)
+    why = refusal(rec, allow_dirty, stale)
     if why:
         return Outcome(directory, None, "refused", why)
     rel = directory.relative_to(results_root)

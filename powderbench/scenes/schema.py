@@ -7,9 +7,10 @@ scene is reported at once, each with field, value, allowed range and unit.
 """
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from .geometry import ConicalFunnel, SlotHopper, VibratedBox, WavyDuct
 from .quantities import fraction, positive, quantity
@@ -72,6 +73,52 @@ class Powder(_Strict):
     poisson_ratio: float = quantity("1", "Poisson's ratio of the solid", default=0.3, gt=0, lt=0.5)
     cohesion: Cohesion = Cohesion()
     rheology: Rheology = Rheology()
+    calibrated: str | None = Field(
+        None, description="a calibrated powder (powders/calibrated/<name>.toml, written by "
+                          "`powderbench calibrate <name>`): its mu(I) and wall friction angle")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _take_calibration(cls, data):
+        """A powder naming a calibration takes its mu(I) closure and wall friction angle;
+        giving them as well would leave two answers, so that is refused."""
+        if not isinstance(data, dict) or not data.get("calibrated"):
+            return data
+        name = data["calibrated"]
+        taken = calibrated_values(name)
+        clash = [k for k in ("rheology", "wall_friction_angle_deg") if k in data and k in taken
+                 and data[k] != taken[k]]
+        if clash:
+            raise ValueError(f"calibrated = '{name}' sets {' and '.join(clash)}; give them in "
+                             "the scene or by the calibration, not both")
+        return {**data, **taken}
+
+
+#: where `powderbench calibrate` writes calibrated powders
+CALIBRATED_DIR = Path(__file__).resolve().parents[2] / "powders" / "calibrated"
+
+
+def calibrated_values(name: str) -> dict:
+    """The scene fields a calibrated powder sets: powder.rheology (mu(I)) and
+    powder.wall_friction_angle_deg, from powders/calibrated/<name>.toml."""
+    import tomllib
+    path = CALIBRATED_DIR / f"{name}.toml"
+    if not path.exists():
+        raise ValueError(f"calibrated = '{name}': no powders/calibrated/{name}.toml; make it "
+                         f"with `powderbench calibrate {name}`")
+    cal = tomllib.loads(path.read_text())
+    out = {}
+    r = cal.get("rheology")
+    if r:
+        out["rheology"] = {"closure": "muI", "mu_s": r["mu_s"], "mu_2": r["mu_2"], "I0": r["I0"],
+                           "source": r.get("source", f"powders/calibrated/{name}.toml")}
+    w = cal.get("wall")
+    if w:
+        out["wall_friction_angle_deg"] = w["friction_angle_deg"]
+    if not out:
+        raise ValueError(f"calibrated = '{name}': powders/calibrated/{name}.toml has neither a "
+                         "fitted mu(I) nor a wall friction angle (see its comments)")
+    return out
 
 
 class Gas(_Strict):

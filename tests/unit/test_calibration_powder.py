@@ -46,3 +46,28 @@ def test_a_bad_value_is_refused_with_field_value_range_and_unit(table, key, valu
     text = " ".join(str(p) for p in problems_from_validation(err.value, PowderFile))
     for w in words:
         assert w in text, text
+
+
+def _scene_data(**powder):
+    data = tomllib.loads((POWDER_DIR.parent / "scenes" / "conical_hopper.toml").read_text())
+    data["powder"].update(powder)
+    return data
+
+
+def test_a_scene_naming_a_calibration_takes_its_mu_I_and_wall_angle(tmp_path, monkeypatch):
+    from powderbench.scenes import loading, schema
+    cal = tmp_path / "powders" / "calibrated"
+    cal.mkdir(parents=True)
+    (cal / "beads.toml").write_text('name = "beads"\n[rheology]\nclosure = "muI"\nmu_s = 0.4\n'
+                                    'mu_2 = 0.7\nI0 = 0.3\n[wall]\nfriction_angle_deg = 19.0\n')
+    monkeypatch.setattr(schema, "CALIBRATED_DIR", cal)
+    scene = loading.parse_scene(_scene_data(calibrated="beads"))
+    assert (scene.powder.rheology.closure, scene.powder.rheology.mu_s, scene.powder.rheology.I0) == \
+        ("muI", 0.4, 0.3)
+    assert scene.powder.wall_friction_angle_deg == 19.0
+
+
+def test_a_missing_calibration_says_how_to_make_it():
+    from powderbench.scenes import loading
+    with pytest.raises(SceneError, match="powderbench calibrate no_such_beads"):
+        loading.parse_scene(_scene_data(calibrated="no_such_beads"))
