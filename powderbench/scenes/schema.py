@@ -86,8 +86,9 @@ class Powder(_Strict):
             return data
         name = data["calibrated"]
         taken = calibrated_values(name)
-        clash = [k for k in ("rheology", "wall_friction_angle_deg") if k in data and k in taken
-                 and data[k] != taken[k]]
+        # a value the scene leaves at its default (as a --set variant's dump carries it) is unset
+        unset = {"rheology": (None, Rheology().model_dump(mode="json")), "wall_friction_angle_deg": (None,)}
+        clash = [k for k in taken if data.get(k) not in unset[k] + (taken[k],)]
         if clash:
             raise ValueError(f"calibrated = '{name}' sets {' and '.join(clash)}; give them in "
                              "the scene or by the calibration, not both")

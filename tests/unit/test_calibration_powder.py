@@ -65,6 +65,13 @@ def test_a_scene_naming_a_calibration_takes_its_mu_I_and_wall_angle(tmp_path, mo
     assert (scene.powder.rheology.closure, scene.powder.rheology.mu_s, scene.powder.rheology.I0) == \
         ("muI", 0.4, 0.3)
     assert scene.powder.wall_friction_angle_deg == 19.0
+    # as a --set variant names it (the dump carries the default rheology), and a clash
+    from powderbench.scenes.overrides import apply_overrides
+    plain = loading.parse_scene(_scene_data())
+    varied, name = apply_overrides(plain, ['powder.calibrated="beads"'])
+    assert varied.powder.rheology.mu_2 == 0.7 and name == "calibrated_beads"
+    with pytest.raises(SceneError, match="not both"):
+        loading.parse_scene(_scene_data(calibrated="beads", wall_friction_angle_deg=25.0))
 
 
 def test_a_missing_calibration_says_how_to_make_it():
