@@ -78,3 +78,17 @@ def test_a_missing_calibration_says_how_to_make_it():
     from powderbench.scenes import loading
     with pytest.raises(SceneError, match="powderbench calibrate no_such_beads"):
         loading.parse_scene(_scene_data(calibrated="no_such_beads"))
+
+
+def test_the_calibrated_file_written_is_the_one_scenes_read(tmp_path, monkeypatch):
+    from powderbench.calibration.fit import MuIFit, WallFriction
+    from powderbench.scenes import schema
+    c = calibrate.Calibration(load_powder("glass_beads_3mm"), [], [],
+                              MuIFit(0.41, 0.66, 0.35, 0.01, 0.02, 0.05, 5, 1.2), "",
+                              WallFriction(19.0, 1.0, 18.0, 20.0, True))
+    path = calibrate.write_calibrated(c, tmp_path)
+    monkeypatch.setattr(schema, "CALIBRATED_DIR", tmp_path)
+    taken = schema.calibrated_values("glass_beads_3mm")
+    assert taken["rheology"]["mu_s"] == 0.41 and taken["rheology"]["I0"] == 0.35
+    assert taken["wall_friction_angle_deg"] == 19.0
+    assert "standard_error" in path.read_text() and "commit" in path.read_text()
