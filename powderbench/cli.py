@@ -218,6 +218,11 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     except SceneError as err:
         _complain(f"INVALID {err}")
         return 1
+    if args.hoppers:
+        from .calibration import hoppers
+        failed = hoppers.run_missing(args.jobs) if args.run else 0
+        print("\n".join(hoppers.table_lines(hoppers.table())))
+        return 1 if failed else 0
     try:
         records = cal.run_all(powder, force=args.force) if not args.report_only else \
             cal.recorded(powder)
@@ -569,6 +574,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="fit and report the tests already run (results/ or the archive); run none")
     p.add_argument("--no-continuum", action="store_true",
                    help="skip the continuum's run of the steady chutes with the fitted mu(I)")
+    p.add_argument("--hoppers", action="store_true",
+                   help="the calibrated powder in the hoppers (studies/calibration.toml): DEM, "
+                        "continuum before and after, at two openings each")
+    p.add_argument("--run", action="store_true", help="with --hoppers: run the missing runs first")
+    p.add_argument("--jobs", type=int, default=1, help="with --hoppers --run: runs at a time")
     p.set_defaults(func=cmd_calibrate)
     p = sub.add_parser("compare", help="every scene through both engines at a level (valid results "
                                         "reused), then the report in reports/")

@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from .geometry import ConicalFunnel, SlotHopper, VibratedBox, WavyDuct
 from .quantities import fraction, positive, quantity
@@ -85,6 +85,8 @@ class Powder(_Strict):
         if not isinstance(data, dict) or not data.get("calibrated"):
             return data
         name = data["calibrated"]
+        if not (CALIBRATED_DIR / f"{name}.toml").exists():
+            return data          # the field's own check names the missing file
         taken = calibrated_values(name)
         # a value the scene leaves at its default (as a --set variant's dump carries it) is unset
         unset = {"rheology": (None, Rheology().model_dump(mode="json")), "wall_friction_angle_deg": (None,)}
@@ -93,6 +95,14 @@ class Powder(_Strict):
             raise ValueError(f"calibrated = '{name}' sets {' and '.join(clash)}; give them in "
                              "the scene or by the calibration, not both")
         return {**data, **taken}
+
+    @field_validator("calibrated")
+    @classmethod
+    def _calibration_exists(cls, name):
+        if name is not None and not (CALIBRATED_DIR / f"{name}.toml").exists():
+            raise ValueError(f"no powders/calibrated/{name}.toml; make it with "
+                             f"`powderbench calibrate {name}`")
+        return name
 
 
 #: where `powderbench calibrate` writes calibrated powders

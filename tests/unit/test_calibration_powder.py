@@ -92,3 +92,15 @@ def test_the_calibrated_file_written_is_the_one_scenes_read(tmp_path, monkeypatc
     assert taken["rheology"]["mu_s"] == 0.41 and taken["rheology"]["I0"] == 0.35
     assert taken["wall_friction_angle_deg"] == 19.0
     assert "standard_error" in path.read_text() and "commit" in path.read_text()
+
+
+def test_the_hopper_check_plans_dem_before_and_after_at_each_opening(tmp_path):
+    from powderbench.calibration import hoppers
+    powder, openings = hoppers.load()
+    runs = hoppers._runs(powder, openings)
+    assert len(runs) == 3 * sum(len(v) for v in openings.values())
+    for scene, engine, case, value, sets in runs:
+        assert ('powder.calibrated="%s"' % powder in sets) == (case == "after")
+    frame = hoppers.table(root=tmp_path)          # nothing run there: every rate missing
+    assert set(frame.missing) == {"dem, before, after"}
+    assert frame.after_within.isna().all()
