@@ -175,6 +175,17 @@ def write_calibrated(c: Calibration, directory: Path = CALIBRATED_DIR) -> Path:
     return path
 
 
+def status_text(m: dict, rec: RunRecord) -> str:
+    """A test's status as the table shows it: a flow that is neither at rest nor steady
+    with the sign and size of its change over the window (measure.status records any such
+    flow as 'accelerating', a flow slowing down included)."""
+    status = m.get("status", rec.status)
+    change = m.get("relative_change_over_window", math.nan)
+    if status == "accelerating" and isinstance(change, float) and math.isfinite(change):
+        return f"unsteady ({change:+.0%} over the window)"
+    return status
+
+
 def summary_lines(c: Calibration) -> list[str]:
     out = [f"# Calibration of {c.powder.name}", "",
            f"DEM tests: {len(c.walls)} flat-wall and {len(c.chutes)} rough-base angles, "
@@ -185,7 +196,7 @@ def summary_lines(c: Calibration) -> list[str]:
         m = measures(r)
         t = r.extra.get("test", {})
         out.append(f"| {r.level} | {t.get('angle_deg', '?')} | {t.get('mu', math.nan):.3f} | "
-                   f"{m.get('status', r.status)} | {m.get('mean_velocity_m_s', math.nan):.3g} | "
+                   f"{status_text(m, r)} | {m.get('mean_velocity_m_s', math.nan):.3g} | "
                    f"{m.get('inertial_number', math.nan):.3g} | {m.get('inertial_number_sd', math.nan):.2g} | "
                    f"{m.get('layer_diameters', math.nan):.1f} | {r.cpu_s:.0f} |")
     out.append("")
