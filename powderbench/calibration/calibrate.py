@@ -140,8 +140,9 @@ def calibrated_text(c: Calibration) -> str:
         f_ = c.mu_I
         lines += ["[rheology]", 'closure = "muI"',
                   f"mu_s = {f_.mu_s!r}", f"mu_2 = {f_.mu_2!r}", f"I0 = {f_.I0!r}",
+                  # no commit here: a scene naming the powder hashes this (it is in [provenance])
                   f'source = "powderbench calibrate {c.powder.name}: DEM chutes, {f_.points} steady '
-                  f'angles, commit {commit[:12]}"', "",
+                  'angles"', "",
                   "[rheology.standard_error]",
                   f"mu_s = {f_.mu_s_se!r}", f"mu_2 = {f_.mu_2_se!r}", f"I0 = {f_.I0_se!r}",
                   f"chi2_per_dof = {f_.chi2_per_dof!r}", ""]
