@@ -73,7 +73,7 @@ def chute_scene(powder: PowderFile, rheology: dict, angle_deg: float, holdup_kg_
     width = COLUMNS * cell
     th = math.radians(angle_deg)
     data = {
-        "name": f"chute_{powder.name}_{angle_deg:g}deg",
+        "name": f"chute_{powder.name}_{angle_deg:g}deg".replace(".", "p"),   # scene names: [a-z0-9_]
         "description": "a calibration chute of the continuum (powderbench.calibration)",
         "source": f"powders/{powder.name}.toml [chute], the DEM layer's hold-up and packing",
         "measure": ["discharge"],
