@@ -89,11 +89,30 @@ def rheology_of(c: Calibration) -> dict:
             "source": f"powderbench calibrate {c.powder.name}"}
 
 
-def check_continuum(c: Calibration, force: bool = False) -> list[dict]:
+def _existing_chute(c: Calibration, angle: float, m: dict) -> RunRecord | None:
+    """The continuum chute of this angle as it stands (results/, else the archive), when
+    it is complete and current; None otherwise. Runs nothing."""
+    from ..runs import archive
+    from ..scenes import scene_hash
+    from . import continuum_chute as cc
+    scene = cc.chute_scene(c.powder, rheology_of(c), angle, m["holdup_kg_m2"], m["phi_bulk"],
+                           c.powder.chute.continuum_time_s)
+    here = cc.run_dir(f"calibration/{c.powder.name}", "continuum", f"chute_{angle:g}deg")
+    twin = archive.root() / here.relative_to(archive.RESULTS) if here.is_relative_to(archive.RESULTS) else None
+    for d in (here, twin):
+        if d is not None and (d / "run.json").exists():
+            rec = RunRecord.read(d)
+            if rec.complete and rec.scene_hash == scene_hash(scene) and not cc.stale(rec):
+                return rec
+    return None
+
+
+def check_continuum(c: Calibration, force: bool = False, run_missing: bool = True) -> list[dict]:
     """Each steady DEM chute through the continuum with the fitted mu(I), at the DEM
     layer's hold-up and bulk packing: (angle, DEM and continuum depth-averaged velocity,
-    their ratio, within CHECK_TOLERANCE)."""
-    from .continuum_chute import run_chute
+    their ratio, within CHECK_TOLERANCE). Without `run_missing` only the chutes already
+    run are read (the others are rows saying so)."""
+    from . import continuum_chute
     rows = []
     if c.mu_I is None:
         return rows
@@ -102,11 +121,20 @@ def check_continuum(c: Calibration, force: bool = False) -> list[dict]:
         if m.get("status") != "steady":
             continue
         angle = r.extra["test"]["angle_deg"]
-        rec = run_chute(c.powder, rheology_of(c), angle, m["holdup_kg_m2"], m["phi_bulk"],
-                        c.powder.chute.continuum_time_s, c.powder.chute.steady_window_s, force=force)
-        from . import continuum_chute
-        archive_one(continuum_chute.run_dir(f"calibration/{c.powder.name}", "continuum",
-                                            f"chute_{angle:g}deg"), continuum_chute.stale)
+        if run_missing:
+            rec = continuum_chute.run_chute(c.powder, rheology_of(c), angle, m["holdup_kg_m2"],
+                                            m["phi_bulk"], c.powder.chute.continuum_time_s,
+                                            c.powder.chute.steady_window_s, force=force)
+            archive_one(continuum_chute.run_dir(f"calibration/{c.powder.name}", "continuum",
+                                                f"chute_{angle:g}deg"), continuum_chute.stale)
+        else:
+            rec = _existing_chute(c, angle, m)
+            if rec is None:
+                rows.append({"angle_deg": angle, "dem_m_s": m["mean_velocity_m_s"],
+                             "continuum_m_s": math.nan, "ratio": math.nan,
+                             "continuum_change_over_window": math.nan, "within": None,
+                             "status": "not run", "cpu_s": 0.0, "message": ""})
+                continue
         u_c = rec.extra.get("mean_velocity_m_s", math.nan) if rec.complete else math.nan
         u_d = m["mean_velocity_m_s"]
         ratio = u_c / u_d if u_d else math.nan
@@ -156,10 +184,12 @@ def calibrated_text(c: Calibration) -> str:
         lines += [f"# no wall friction angle: at rest up to {w.at_rest_deg}, sliding from "
                   f"{w.sliding_deg} deg (consistent: {w.consistent})", ""]
     if c.checks:
-        ok = all(r["within"] for r in c.checks)
+        # passed only when every steady angle was checked and each is within
+        ok = all(r["within"] is True for r in c.checks)
         lines += ["[check]", f"tolerance = {CHECK_TOLERANCE!r}", f"passed = {_toml_value(ok)}",
                   "angles_deg = " + _toml_value([r["angle_deg"] for r in c.checks]),
-                  "ratio_continuum_to_dem = " + _toml_value([r["ratio"] for r in c.checks]), ""]
+                  "ratio_continuum_to_dem = " + _toml_value([r["ratio"] for r in c.checks]),
+                  "checked = " + _toml_value([r["status"] != "not run" for r in c.checks]), ""]
     lines += ["[provenance]", f'commit = "{commit}"', f"tree_clean = {_toml_value(bool(clean))}",
               f'code_hash = "{run.code_hash()}"',
               f'fit = "{fit.__name__}: scipy.optimize.curve_fit of I(mu), sigma = spread of I over the layer"',
@@ -221,7 +251,7 @@ def summary_lines(c: Calibration) -> list[str]:
         for r in c.checks:
             out.append(f"| {r['angle_deg']:g} | {r['dem_m_s']:.3g} | {r['continuum_m_s']:.3g} | "
                        f"{r['ratio']:.3f} | {r['continuum_change_over_window']:+.1%} | "
-                       f"{'yes' if r['within'] else 'no'} |")
+                       f"{'not run' if r['status'] == 'not run' else '-' if r['within'] is None else 'yes' if r['within'] else 'no'} |")
     return out
 
 
