@@ -61,10 +61,13 @@ def table(root: Path = RESULTS, path: Path = STUDY_FILE) -> pd.DataFrame:
         found[(name, value, case)] = {**study_runs.measure_rate(run, why), "origin": origin,
                                       "stale": why}
     rows = []
+    fields = {s.scene: s.field for s in orifice.load_study()}
     for name, values in openings.items():
         for value in values:
             dem, before, after = (found[(name, value, c)] for c in ("dem", "before", "after"))
-            row = {"scene": name, "opening_m": value, "dem_kg_s": dem["rate"],
+            # the opening across (an orifice's diameter, a slot's width), as the orifice study
+            opened, _ = apply_overrides(load_scene(name), [f"{fields[name]}={value}"])
+            row = {"scene": name, "opening_m": opened.geometry.passage_m(), "dem_kg_s": dem["rate"],
                    "before_kg_s": before["rate"], "after_kg_s": after["rate"]}
             for c in ("before", "after"):
                 row[f"{c}_ratio"] = row[f"{c}_kg_s"] / dem["rate"] if dem["rate"] else math.nan
@@ -78,7 +81,7 @@ def table(root: Path = RESULTS, path: Path = STUDY_FILE) -> pd.DataFrame:
 
 
 def table_lines(frame: pd.DataFrame) -> list[str]:
-    out = ["| hopper | opening (mm) | DEM (g/s) | continuum before (g/s) | ratio | after (g/s) | ratio | "
+    out = ["| hopper | opening D (mm) | DEM (g/s) | continuum before (g/s) | ratio | after (g/s) | ratio | "
            f"within {CHECK_TOLERANCE:.0%}? | missing |",
            "|---|---|---|---|---|---|---|---|---|"]
     for _, r in frame.iterrows():
