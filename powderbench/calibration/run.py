@@ -163,8 +163,9 @@ def _run(powder, test, out: Path, progress, prior, interrupt_after_s=None) -> Ru
                               f"{supervise.eta_text(t - (at - state['step0']) * dt, test.simulated_time_s - (at - state['step0']) * dt, time.monotonic() - started)}")
                 return int(rows.step.iloc[-1])
             started = time.monotonic()
+            # a test that is to be interrupted is watched closely, so it is caught in time
             o = supervise.run(cmd + ["-in", f"in.main.{k}", "-log", log.name], out, out / f"screen.main.{k}.txt",
-                              on_tick=tick, tick_s=2.0)
+                              on_tick=tick, tick_s=2.0 if interrupt_after_s is None else 0.2)
             cpu += o.cpu_s
             screen = _text(out / f"screen.main.{k}.txt")
             if o.returncode != 0 or "PB_DONE" not in screen:

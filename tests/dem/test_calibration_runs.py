@@ -60,17 +60,19 @@ def test_a_layer_slides_down_a_slippery_flat_wall():
 
 
 def test_an_interrupted_test_resumes_to_the_uninterrupted_result_and_is_reused():
-    whole = run.run_test(SMALL, deck.Test("rough", 30.0, 0.5), force=True, show=False)
-    resumed_test = deck.Test("rough", 30.0, 0.5)
+    # 1 s: a restart is written within the first deck.RESTART_S = 0.5 s, so one exists
+    # when the run is stopped at 0.5 s, with half the run still to go
+    whole = run.run_test(SMALL, deck.Test("rough", 30.0, 1.0), force=True, show=False)
+    resumed_test = deck.Test("rough", 30.0, 1.0)
     other = SMALL.model_copy(update={"name": "test_beads_resumed"})
     with pytest.raises(run.TestInterrupted):
-        run.run_test(other, resumed_test, force=True, show=False, interrupt_after_s=0.25)
+        run.run_test(other, resumed_test, force=True, show=False, interrupt_after_s=0.5)
     rec = RunRecord.read(run.test_dir(other, resumed_test))
     assert rec.status == "interrupted" and "resumes" in rec.message
     done = run.run_test(other, resumed_test, show=False)
     assert done.complete and len(list(run.test_dir(other, resumed_test).glob("screen.main.*.txt"))) == 2
     ts = read_timeseries(run.test_dir(other, resumed_test))
-    assert ts["t_s"].iloc[-1] == pytest.approx(0.5, abs=deck.OUTPUT_S)
+    assert ts["t_s"].iloc[-1] == pytest.approx(1.0, abs=deck.OUTPUT_S)
     assert (ts["t_s"].diff().dropna() <= 1.01 * deck.OUTPUT_S).all()   # no gap at the resume
     first = read_timeseries(run.test_dir(SMALL, resumed_test))
     restart_t = (int(rec_restart_step(other, resumed_test)) - done_step0(other, resumed_test)) * done.time_step_s
