@@ -1,2 +1,2 @@
-"""Calibration of one powder for both engines (issue 16): DEM tests run with the powder's
+"""Calibration of one powder for both engines: DEM tests run with the powder's
 one DEM parameter set, fitted to the continuum's mu(I) and wall friction."""

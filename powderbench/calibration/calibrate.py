@@ -79,7 +79,7 @@ def calibrate(powder: PowderFile, records: list[RunRecord]) -> Calibration:
     return Calibration(powder, chutes, walls, mu_I, refusal, wall)
 
 
-#: the continuum's depth-averaged velocity must be within this of the DEM's (issue 16)
+#: the continuum's depth-averaged velocity must be within this of the DEM's
 CHECK_TOLERANCE = 0.10
 
 

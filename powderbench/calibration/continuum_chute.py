@@ -1,6 +1,6 @@
 """The DEM chute through the continuum: the same layer (the DEM's hold-up and packing),
 periodic along the flow, on a rough base, inclined by the same angle, with the
-calibrated mu(I); its depth-averaged velocity against the DEM's (issue 16: the fit is
+calibrated mu(I); its depth-averaged velocity against the DEM's (the fit is
 checked where it was made before it is used where it was not).
 
 The case is the continuum engine's own (continuum/case.py) for a plane box without
