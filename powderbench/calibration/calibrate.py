@@ -92,17 +92,23 @@ def rheology_of(c: Calibration) -> dict:
 def _existing_chute(c: Calibration, angle: float, m: dict) -> RunRecord | None:
     """The continuum chute of this angle as it stands (results/, else the archive), when
     it is complete and current; None otherwise. Runs nothing."""
-    from ..runs import archive
     from ..scenes import scene_hash
     from . import continuum_chute as cc
     scene = cc.chute_scene(c.powder, rheology_of(c), angle, m["holdup_kg_m2"], m["phi_bulk"],
                            c.powder.chute.continuum_time_s)
     here = cc.run_dir(f"calibration/{c.powder.name}", "continuum", f"chute_{angle:g}deg")
+    return current_record(here, lambda rec: rec.scene_hash == scene_hash(scene) and not cc.stale(rec))
+
+
+def current_record(here: Path, same) -> RunRecord | None:
+    """The complete run in `here` (results/) or else its archived twin that `same`
+    accepts; None when neither is. Runs nothing."""
+    from ..runs import archive
     twin = archive.root() / here.relative_to(archive.RESULTS) if here.is_relative_to(archive.RESULTS) else None
     for d in (here, twin):
         if d is not None and (d / "run.json").exists():
             rec = RunRecord.read(d)
-            if rec.complete and rec.scene_hash == scene_hash(scene) and not cc.stale(rec):
+            if rec.complete and same(rec):
                 return rec
     return None
 
@@ -264,18 +270,9 @@ def print_summary(c: Calibration, path: Path | None) -> None:
 def recorded(powder: PowderFile) -> list[RunRecord]:
     """The tests' records as they stand, running none: results/ first, else the archive
     (the current one of the two; a missing test is recorded as 'refused' to say so)."""
-    from ..runs import archive
     out = []
     for t in tests_of(powder):
-        here = run.test_dir(powder, t)
-        twin = archive.root() / here.relative_to(archive.RESULTS) if here.is_relative_to(archive.RESULTS) else None
-        found = None
-        for d in (here, twin):
-            if d is not None and (d / "run.json").exists():
-                rec = RunRecord.read(d)
-                if rec.complete and run._same(rec, powder, t):
-                    found = rec
-                    break
+        found = current_record(run.test_dir(powder, t), lambda rec, t=t: run._same(rec, powder, t))
         out.append(found or run._record(powder, t, "refused",
                                         f"not run yet (or stale): run powderbench calibrate {powder.name}"))
     return out
