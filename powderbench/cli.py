@@ -8,6 +8,7 @@ import sys
 
 from .scenes import SceneError, load_scene, select_models, shipped_scenes
 from . import engines
+from .calibration.closure_names import CHUTE_CLOSURES
 from .scenes.overrides import apply_overrides
 from .slurm import add_options as slurm_options
 
@@ -655,7 +656,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--check-angle", type=float, action="append", metavar="DEG",
                    help="run the continuum's chute check at this angle only (repeatable; the "
                         "others are read as they stand; the calibrated file is not rewritten)")
-    p.add_argument("--check-closure", action="append", choices=("muI", "muITotalPressure"),
+    p.add_argument("--check-closure", action="append", choices=CHUTE_CLOSURES,
                    help="run the continuum's chute check with this closure only (repeatable, as "
                         "--check-angle)")
     p.add_argument("--run", action="store_true", help="with --hoppers: run the missing runs first")

@@ -9,9 +9,10 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck source=openfoam-env.sh
 source "$ROOT/scripts/openfoam-env.sh"
 mkdir -p "$ROOT/build/logs" "$FOAM_USER_LIBBIN"
-# the chute's slope force, and the mu(I) closure on the whole particle pressure (it links
-# against the engine's library, so scripts/build-openfoam.sh must have run)
-for name in pbSlopeForce pbMuITotalPressure; do
+# the chute's slope force, the mu(I) closure on the whole particle pressure (it links
+# against the engine's library, so scripts/build-openfoam.sh must have run) and the
+# Sinclair-Jackson radial model with a consistent g0prime
+for name in pbSlopeForce pbMuITotalPressure pbCappedRadial; do
   SRC="$ROOT/powderbench/calibration/openfoam/$name"
   LOG="$ROOT/build/logs/$name.log"
   if ! (cd "$SRC" && wmake libso) >"$LOG" 2>&1; then

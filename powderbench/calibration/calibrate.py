@@ -309,7 +309,10 @@ def summary_lines(c: Calibration) -> list[str]:
                 "The continuum's kinetic theory takes the DEM's normal restitution ('dem') or the "
                 "effective restitution of frictional spheres ('effective', Jenkins & Zhang 2002: "
                 "e - 1.5 mu exp(-3 mu)); its closure is the engine's mu(I) on the frictional "
-                "pressure ('muI') or mu(I) on the whole particle pressure ('muITotalPressure').", "",
+                "pressure ('muI') or mu(I) on the whole particle pressure ('muITotalPressure'), "
+                "each also with the Sinclair-Jackson g0prime made the derivative of the g0 the "
+                "solver caps at alphaMinFriction ('CappedG0': v1912's is not, so its particle-"
+                "pressure force carries more load than the pressure it reports).", "",
                 "| angle (deg) | restitution | closure | DEM (m/s) | continuum (m/s) | ratio | continuum still changing by | within? |",
                 "|---|---|---|---|---|---|---|---|"]
         for r in c.checks:

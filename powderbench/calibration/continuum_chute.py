@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 import shutil
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -49,20 +50,42 @@ CODE_FILES = ("powderbench/calibration/continuum_chute.py",
               "powderbench/calibration/openfoam/pbSlopeForce/pbSlopeForce.H",
               "powderbench/calibration/restitution.py")
 PERIODIC = ("periodic_minus", "periodic_plus")
-#: the chute's frictional closures: the engine's mu(I) (the scene's), or mu(I) on the whole
-#: particle pressure (openfoam/pbMuITotalPressure), with the sources that make it
-CLOSURES = {"muI": (),
-            "muITotalPressure": (
-                "powderbench/calibration/openfoam/pbMuITotalPressure/muITotalPressureFrictionalStress.C",
-                "powderbench/calibration/openfoam/pbMuITotalPressure/muITotalPressureFrictionalStress.H")}
-CLOSURE_LIBRARIES = {"muITotalPressure": "libpbMuITotalPressure.so"}
+_TOTAL_PRESSURE = ("powderbench/calibration/openfoam/pbMuITotalPressure/muITotalPressureFrictionalStress.C",
+                   "powderbench/calibration/openfoam/pbMuITotalPressure/muITotalPressureFrictionalStress.H")
+_CAPPED_G0 = ("powderbench/calibration/openfoam/pbCappedRadial/SinclairJacksonCappedRadial.C",
+              "powderbench/calibration/openfoam/pbCappedRadial/SinclairJacksonCappedRadial.H")
+
+
+@dataclass(frozen=True)
+class ChuteClosure:
+    """A chute's closure: the frictional stress model and radial distribution written into
+    the case, the libraries that hold them and the sources in its code hash."""
+    frictional: str
+    radial: str
+    sources: tuple[str, ...] = ()
+    libraries: tuple[str, ...] = ()
+
+
+#: the chute's closures: the engine's mu(I) on the frictional pressure (the scene's), mu(I)
+#: on the whole particle pressure (openfoam/pbMuITotalPressure), each also with the
+#: Sinclair-Jackson g0prime made the derivative of the capped g0 (openfoam/pbCappedRadial)
+CLOSURES = {
+    "muI": ChuteClosure("muI", "SinclairJackson"),
+    "muITotalPressure": ChuteClosure("muITotalPressure", "SinclairJackson", _TOTAL_PRESSURE,
+                                     ("libpbMuITotalPressure.so",)),
+    "muICappedG0": ChuteClosure("muI", "SinclairJacksonCapped", _CAPPED_G0,
+                                ("libpbCappedRadial.so",)),
+    "muITotalPressureCappedG0": ChuteClosure(
+        "muITotalPressure", "SinclairJacksonCapped", _TOTAL_PRESSURE + _CAPPED_G0,
+        ("libpbMuITotalPressure.so", "libpbCappedRadial.so")),
+}
 
 
 def code_hash(closure: str = "muI") -> str:
     """The continuum engine's hash with this module's source (and the closure's, when it is
     not the engine's): a chute run is stale when any changes."""
     from ..paths import REPO
-    return provenance.source_hash([REPO / f for f in CODE_FILES + CLOSURES[closure]]) + "+" + \
+    return provenance.source_hash([REPO / f for f in CODE_FILES + CLOSURES[closure].sources]) + "+" + \
         provenance.engine_code_hash("continuum")
 
 
@@ -169,19 +192,25 @@ def _add_slope_force(case: Path, scene, angle_deg: float) -> None:
 
 
 def _use_closure(case: Path, closure: str) -> None:
-    """constant/turbulenceProperties.particles: the closure in place of the engine's mu(I)
-    (its coefficients stay muICoeffs), and its library in controlDict."""
-    if closure == "muI":
+    """constant/turbulenceProperties.particles: the closure's frictional and radial models in
+    place of the engine's mu(I) and Sinclair-Jackson (the coefficients stay muICoeffs), and
+    its libraries in controlDict."""
+    chosen = CLOSURES[closure]
+    if not chosen.libraries:
         return
     f = FoamFile(case / "constant/turbulenceProperties.particles")
     with f:
-        key = ("RAS", "kineticTheoryCoeffs", "frictionalStressModel")
-        if f[key] != "muI":
-            raise RuntimeError(f"closure = {closure!r}: the chute's case has {f[key]!r}, not muI")
-        f[key] = closure
+        for key, engine, value in ((("RAS", "kineticTheoryCoeffs", "frictionalStressModel"), "muI",
+                                    chosen.frictional),
+                                   (("RAS", "kineticTheoryCoeffs", "radialModel"), "SinclairJackson",
+                                    chosen.radial)):
+            if f[key] != engine:
+                raise RuntimeError(f"closure = {closure!r}: the chute's case has {key[-1]} "
+                                   f"{f[key]!r}, not {engine}")
+            f[key] = value
     c = FoamFile(case / "system/controlDict")
     with c:
-        c["libs"] = [*c["libs"], f'"{CLOSURE_LIBRARIES[closure]}"']
+        c["libs"] = [*c["libs"], *(f'"{lib}"' for lib in chosen.libraries)]
 
 
 def library_ready() -> None:
@@ -189,7 +218,7 @@ def library_ready() -> None:
     import subprocess
     from ..paths import REPO
     if not all((REPO / "build/lib" / n).exists()
-               for n in ("libpbSlopeForce.so", *CLOSURE_LIBRARIES.values())):
+               for n in ("libpbSlopeForce.so", *(lib for c in CLOSURES.values() for lib in c.libraries))):
         subprocess.run(["bash", str(REPO / "scripts/build-calibration-openfoam.sh")], check=True)
 
 

@@ -16,6 +16,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ..paths import REPO
+from .closure_names import CHUTE_CLOSURES
 from ..scenes.errors import Problem, SceneError, problems_from_validation
 from ..scenes.quantities import fraction, positive, quantity
 
@@ -57,11 +58,12 @@ class ChuteTests(_Strict):
         ("dem", "effective"),
         description="the kinetic-theory restitution of the continuum's chutes: the DEM's normal "
                     "one, and/or the effective one of frictional spheres (calibration/restitution.py)")
-    continuum_closure: tuple[Literal["muI", "muITotalPressure"], ...] = Field(
+    continuum_closure: tuple[Literal[CHUTE_CLOSURES], ...] = Field(
         ("muI",),
         description="the frictional closure of the continuum's chutes: the engine's mu(I) on the "
-                    "frictional pressure, and/or mu(I) on the whole particle pressure "
-                    "(calibration/continuum_chute.py CLOSURES)")
+                    "frictional pressure, and/or mu(I) on the whole particle pressure; either with "
+                    "the Sinclair-Jackson g0prime made consistent with its capped g0 ('CappedG0'; "
+                    "calibration/continuum_chute.py CLOSURES)")
 
     @model_validator(mode="after")
     def _angles(self):

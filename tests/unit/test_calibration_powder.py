@@ -148,3 +148,13 @@ def test_the_continuum_chute_takes_the_effective_restitution_on_its_own_level():
     assert abs(effective.powder.restitution - 0.640) < 5e-4      # 0.8 - 1.5 mu exp(-3 mu), mu 0.543
     assert cc.level_name(26.5) == "chute_26.5deg"
     assert cc.level_name(26.5, "effective") == "chute_26.5deg_e_effective"
+
+
+def test_chute_closure_names_are_the_closures_defined():
+    # the command line and the powder schema take calibration/closure_names.py's names;
+    # continuum_chute.CLOSURES must define exactly those (a name without a definition would
+    # fail only after the DEM tests had run)
+    from powderbench.calibration import continuum_chute as cc
+    from powderbench.calibration.closure_names import CHUTE_CLOSURES
+    assert tuple(cc.CLOSURES) == CHUTE_CLOSURES
+    assert all(lib.startswith("libpb") for c in cc.CLOSURES.values() for lib in c.libraries)
