@@ -2,16 +2,23 @@
 """Print the depth profile of a continuum calibration chute at its last written time:
 solids fraction, granular temperature and velocity along the slope, row by row from
 the base (the mesh's cells are in rows of continuum_chute.COLUMNS); and the normal
-stress two ways: the weight of the layer above (rho_s g cos(theta) int alpha dz, what a
-steady uniform layer carries) and the kinetic theory's own pressure (Lun et al.
-1984, p = rho_s alpha Theta (1 + 2 (1 + e) alpha g0), Sinclair-Jackson g0 as OpenFOAM
-v1912 computes it, with alpha capped at alphaMinFriction, and the case's own e, alphaMax
-and alphaMinFriction). Their ratio is the part of the load that no frictional stress has
-to carry.
+stress three ways:
+- the weight of the layer above (rho_s g cos(theta) int alpha dz, what a steady uniform
+  layer carries);
+- the pressure the closures see: Lun et al. (1984) kinetic pressure p_k = rho_s alpha
+  Theta (1 + 2 (1 + e) alpha g0), with the Sinclair-Jackson g0 as OpenFOAM v1912 computes
+  it (alpha capped at alphaMinFriction), plus the Johnson-Jackson-Schaeffer frictional
+  pressure p_f of the case's coefficients;
+- the load the solver's momentum equation carries: its particle-pressure force
+  pPrime d(alpha)/dz + P d(Theta)/dz (powderbench's Theta-gradient term) integrated from
+  the top, with pPrime's g0prime as the case's radial model computes it (v1912's
+  SinclairJackson: the uncapped derivative at the cap above alphaMinFriction;
+  SinclairJacksonCapped: zero there).
+In a steady layer the solver's load is the weight; where the closures' pressure is
+less, mu(I) on it sees less than the load.
 
     .venv/bin/python scripts/chute-profile.py results/calibration/glass_beads_3mm/continuum/chute_26deg_e_effective
 """
-import json
 import math
 import sys
 from pathlib import Path
@@ -28,27 +35,58 @@ def main(run: Path) -> int:
     alpha = np.asarray(last["alpha.particles"].internal_field)
     theta = np.asarray(last["Theta.particles"].internal_field)
     u = np.asarray(last["U.particles"].internal_field)
-    rec = json.loads((run / "run.json").read_text())
-    angle = math.radians(rec["extra"]["angle_deg"])
+    # the mesh keeps the normal part of gravity, 9.81 cos(theta) (calibration/continuum_chute.py):
+    # read from the case, so that a run still going is profiled too
+    angle = math.acos(min(1.0, float(np.linalg.norm(case.file("constant/g")["value"])) / 9.81))
     kt = case.file("constant/turbulenceProperties.particles")["RAS", "kineticTheoryCoeffs"]
     e, alpha_max, alpha_fr = float(kt["e"]), float(kt["alphaMax"]), float(kt["alphaMinFriction"])
+    capped = str(kt["radialModel"]) == "SinclairJacksonCapped"
+    fr = kt["muICoeffs"]
     rho = float(case.file("constant/thermophysicalProperties.particles")["mixture", "equationOfState", "rho"])
     dz = float(case.file("system/blockMeshDict")["vertices"][3][1]) / (len(alpha) // COLUMNS)
     rows = [slice(j * COLUMNS, (j + 1) * COLUMNS) for j in range(len(alpha) // COLUMNS)]
     a = np.array([alpha[s].mean() for s in rows])
+    th = np.array([theta[s].mean() for s in rows])
+
+    def g0(x):      # SinclairJacksonRadial::g0 caps alpha at alphaMinFriction
+        return 1.0 / (1.0 - np.cbrt(np.minimum(x, alpha_fr) / alpha_max))
+
+    def g0prime(x):  # SinclairJacksonRadial::g0prime, zeroed above the cap when capped
+        b = np.cbrt(np.minimum(np.maximum(x, 1e-3), alpha_fr) / alpha_max)
+        return (1.0 / (3 * alpha_max)) / (b - b * b) ** 2 * (1.0 if not capped else (x <= alpha_fr))
+
+    def lun(x):      # P of p_k = P Theta
+        return rho * x * (1 + 2 * (1 + e) * x * g0(x))
+
+    def lun_prime(x):  # LunPressure::granularPressureCoeffPrime
+        return rho * (1 + x * (1 + e) * (4 * g0(x) + 2 * g0prime(x) * x))
+
+    c_fr, eta, p_exp, delta = (float(fr[k]) for k in ("Fr", "eta", "p", "alphaDeltaMin"))
+
+    def p_f(x):      # JohnsonJacksonSchaefferFrictionalStress::frictionalPressure
+        return c_fr * max(x - alpha_fr, 0.0) ** eta / max(alpha_max - x, delta) ** p_exp
+
+    def p_f_prime(x):
+        return c_fr * (eta * max(x - alpha_fr, 0.0) ** (eta - 1) * (alpha_max - x)
+                       + p_exp * max(x - alpha_fr, 0.0) ** eta) / max(alpha_max - x, delta) ** (p_exp + 1)
+
+    load = np.zeros(len(a))           # the solver's force, face by face from the top
+    for j in range(len(a) - 2, -1, -1):
+        am, tm, da = 0.5 * (a[j] + a[j + 1]), 0.5 * (th[j] + th[j + 1]), a[j] - a[j + 1]
+        load[j] = load[j + 1] + (tm * lun_prime(am) + p_f_prime(am)) * da + lun(am) * (th[j] - th[j + 1])
     above = np.cumsum(a[::-1])[::-1] - 0.5 * a          # alpha integrated above each row centre, in cells
     print(f"{run}: t = {last.time:g} s; rows of {COLUMNS} cells from the base, {1e3 * dz:.3g} mm tall")
-    print("row  alpha   Theta (m2/s2)  u (m/s)  weight above (Pa)  kinetic p (Pa)  kinetic / weight")
+    print("row  alpha   Theta (m2/s2)  u (m/s)  weight above (Pa)  kinetic p (Pa)  kinetic / weight"
+          "  frictional p (Pa)  (kinetic + frictional) / weight  solver's load / weight")
     for j, s in enumerate(rows):
         if a[j] <= 0.01:
             continue
-        th = theta[s].mean()
-        # SinclairJacksonRadial::g0 caps alpha at alphaMinFriction (the solver's pressure)
-        g0 = 1.0 / (1.0 - (min(a[j], alpha_fr) / alpha_max) ** (1.0 / 3.0))
-        p_kin = rho * a[j] * th * (1 + 2 * (1 + e) * a[j] * g0)
+        p_kin = lun(a[j]) * th[j]
         weight = rho * 9.81 * math.cos(angle) * above[j] * dz
-        print(f"{j:3d}  {a[j]:.3f}  {th:.3e}      {u[s][:, 0].mean():.3f}    {weight:8.1f}"
-              f"           {p_kin:8.1f}        {p_kin / weight:.2f}")
+        print(f"{j:3d}  {a[j]:.3f}  {th[j]:.3e}      {u[s][:, 0].mean():.3f}    {weight:8.1f}"
+              f"           {p_kin:8.1f}        {p_kin / weight:.2f}"
+              f"              {p_f(a[j]):8.1f}           {(p_kin + p_f(a[j])) / weight:.2f}"
+              f"                          {load[j] / weight:.2f}")
     return 0
 
 

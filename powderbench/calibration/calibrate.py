@@ -105,16 +105,23 @@ def rheology_of(c: Calibration) -> dict:
 
 
 def _existing_chute(c: Calibration, angle: float, m: dict, restitution: str,
-                    closure: str = "muI") -> RunRecord | None:
+                    closure: str = "muI") -> tuple[RunRecord | None, str]:
     """The continuum chute of this angle, restitution and closure as it stands (results/,
-    else the archive), when it is complete and current; None otherwise. Runs nothing."""
+    else the archive) when it is complete and current, else None and why: 'not run', or
+    'stale' with what changed since the run. Runs nothing."""
     from ..scenes import scene_hash
     from . import continuum_chute as cc
     scene = cc.chute_scene(c.powder, rheology_of(c), angle, m["holdup_kg_m2"], m["phi_bulk"],
                            c.powder.chute.continuum_time_s, restitution)
     here = cc.run_dir(f"calibration/{c.powder.name}", "continuum",
                       cc.level_name(angle, restitution, closure))
-    return current_record(here, lambda rec: rec.scene_hash == scene_hash(scene) and not cc.stale(rec))
+    rec = current_record(here, lambda rec: rec.scene_hash == scene_hash(scene) and not cc.stale(rec))
+    if rec is not None:
+        return rec, ""
+    old = current_record(here, lambda rec: True)
+    if old is None:
+        return None, "not run"
+    return None, "stale: " + (cc.stale(old) or "its scene (the fit, the layer or the powder) changed")
 
 
 def current_record(here: Path, same) -> RunRecord | None:
@@ -164,11 +171,11 @@ def check_continuum(c: Calibration, force: bool = False, run_missing: bool = Tru
                                                     continuum_chute.level_name(angle, choice, closure)),
                             continuum_chute.stale)
             else:
-                rec = _existing_chute(c, angle, m, choice, closure)
+                rec, why = _existing_chute(c, angle, m, choice, closure)
                 if rec is None:
                     rows.append({**row, "continuum_m_s": math.nan, "ratio": math.nan,
                                  "continuum_change_over_window": math.nan, "within": None,
-                                 "status": "not run", "cpu_s": 0.0, "message": ""})
+                                 "status": why.split(":")[0], "cpu_s": 0.0, "message": why})
                     continue
             u_c = rec.extra.get("mean_velocity_m_s", math.nan) if rec.complete else math.nan
             ratio = u_c / row["dem_m_s"] if row["dem_m_s"] else math.nan
@@ -320,7 +327,12 @@ def summary_lines(c: Calibration) -> list[str]:
                        f"{r.get('closure', 'muI')} | "
                        f"{r['dem_m_s']:.3g} | {r['continuum_m_s']:.3g} | "
                        f"{r['ratio']:.3f} | {r['continuum_change_over_window']:+.1%} | "
-                       f"{'not run' if r['status'] == 'not run' else '-' if r['within'] is None else 'yes' if r['within'] else 'no'} |")
+                       f"{r['status'] if r['status'] in ('not run', 'stale') else '-' if r['within'] is None else 'yes' if r['within'] else 'no'} |")
+        stale = [r for r in c.checks if r["status"] == "stale"]
+        if stale:
+            out += ["", f"{len(stale)} stale: run once, but the continuum, the chute's code or its "
+                        f"scene changed since (each row's message says which); rerun with "
+                        f"`powderbench calibrate {c.powder.name} --check-angle A --check-closure C`."]
     return out
 
 

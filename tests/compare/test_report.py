@@ -7,7 +7,7 @@ from powderbench.comparisons.orchestrate import Job, run_jobs
 
 
 @pytest.fixture(scope="module")
-def written(tmp_path_factory):
+def written(tmp_path_factory, smoke_results):
     out = tmp_path_factory.mktemp("report")
     return out, report.write_report("smoke", out=out)
 

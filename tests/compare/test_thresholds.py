@@ -7,31 +7,15 @@ must be able to fail: a copy of real results with the discharge 10% faster, or t
 10% higher, is caught, while the unchanged copy passes.
 """
 import shutil
-import subprocess
-import sys
 
 import pandas as pd
 import pytest
 
-from powderbench import engines
 from powderbench.comparisons import thresholds as th
 from powderbench.paths import REPO, RESULTS
 from powderbench.scenes import shipped_scenes
 
 SCENES = [p.stem for p in shipped_scenes()]
-
-
-@pytest.fixture(scope="module")
-def smoke_results():
-    """Every shipped scene at smoke through every engine (reused when still valid). A
-    failing engine is not an error here: its thresholds then fail, naming the run."""
-    out = {}
-    for engine in engines.NAMES:
-        proc = subprocess.run([sys.executable, "-m", "powderbench.cli", "run", *SCENES,
-                               "--engine", engine, "--level", "smoke"],
-                              cwd=REPO, capture_output=True, text=True, timeout=1800)
-        out[engine] = proc
-    return out
 
 
 @pytest.fixture(scope="module")

@@ -28,9 +28,9 @@ def beads():
     return load_powder("glass_beads_3mm")
 
 
-def _run(beads, angle, closure="muI"):
+def _run(beads, angle, closure="muI", time_s=TIME_S):
     return cc.run_chute(beads, JOP, angle, holdup_kg_m2=40.0, packing=0.58,
-                        simulated_time_s=TIME_S, window_s=0.05, force=True, closure=closure)
+                        simulated_time_s=time_s, window_s=0.05, force=True, closure=closure)
 
 
 def test_below_mu_s_the_layer_is_stopped(beads):
@@ -96,3 +96,38 @@ def test_mu_i_on_the_whole_pressure_stops_the_layer_below_mu_s(beads):
     base = _run(beads, 15.0)
     u_base = read_timeseries(cc.run_dir(f"calibration/{beads.name}", "continuum", "chute_15deg")).mean_velocity_m_s
     assert base.complete and u.iloc[-1] < u_base.iloc[-1]
+
+
+def _base_row(beads, angle, closure):
+    """The profile script's first row of a chute run: (its columns by name)."""
+    import subprocess
+    import sys
+    from powderbench.paths import REPO
+    run = cc.run_dir(f"calibration/{beads.name}", "continuum", cc.level_name(angle, "dem", closure))
+    out = subprocess.run([sys.executable, str(REPO / "scripts/chute-profile.py"), str(run)],
+                         capture_output=True, text=True, check=True).stdout.splitlines()
+    f = out[2].split()
+    return {"alpha": float(f[1]), "theta": float(f[2]), "reported": float(f[8]), "solver": float(f[9])}
+
+
+def test_the_consistent_g0prime_lets_the_reported_pressure_carry_the_layer(beads):
+    """calibration/openfoam/pbCappedRadial: above alphaMinFriction v1912's SinclairJackson
+    g0prime is not the derivative of its capped g0, so the solver's particle-pressure
+    force holds the sheared layer while the kinetic plus frictional pressure that the
+    closures see falls short of its weight; with the consistent g0prime the layer packs
+    denser and the reported pressure holds it. At 26 deg after 1 s the base row is dense
+    (alpha above alphaMinFriction 0.5) and agitated, and the reported pressure at the base
+    is within 8% of the weight with the capped g0prime and more than 8% short of it with
+    v1912's (measured: STOCK and CAPPED; in the 8 s check 0.86 and 0.95)."""
+    rows = {}
+    for closure in ("muITotalPressure", "muITotalPressureCappedG0"):
+        rec = _run(beads, 26.0, closure, time_s=1.0)
+        assert rec.complete, rec.message
+        rows[closure] = _base_row(beads, 26.0, closure)
+    out = cc.run_dir(f"calibration/{beads.name}", "continuum", cc.level_name(26.0, "dem", "muITotalPressureCappedG0"))
+    assert "SinclairJacksonCapped: g0prime = 0 above alphaMinFriction" in \
+        (out / "case" / "log.twoPhaseEulerFoam").read_text()
+    stock, capped = rows["muITotalPressure"], rows["muITotalPressureCappedG0"]
+    assert all(r["alpha"] > 0.5 and r["theta"] > 0 for r in rows.values()), rows
+    assert abs(capped["reported"] - 1) < 0.08, rows
+    assert stock["reported"] < 0.92, rows

@@ -158,3 +158,29 @@ def test_chute_closure_names_are_the_closures_defined():
     from powderbench.calibration.closure_names import CHUTE_CLOSURES
     assert tuple(cc.CLOSURES) == CHUTE_CLOSURES
     assert all(lib.startswith("libpb") for c in cc.CLOSURES.values() for lib in c.libraries)
+
+
+def test_a_chute_check_made_by_other_code_is_stale_not_missing(tmp_path, monkeypatch):
+    # the report tells a check that ran with older code from one never run, so that a reader
+    # knows what rerunning costs; an exact record with the code hash changed is stale
+    from powderbench.calibration import calibrate as cal, continuum_chute as cc
+    from powderbench.runs import RunRecord
+    from powderbench.scenes import scene_hash
+    measures = cal.measures
+    monkeypatch.setattr(cc, "run_dir", lambda *parts: tmp_path.joinpath(*[p for p in parts if p]))
+    powder = load_powder("glass_beads_3mm")
+    c = cal.calibrate(powder, cal.recorded(powder))
+    steady = next(r for r in c.chutes if measures(r).get("status") == "steady")
+    m, angle = measures(steady), steady.extra["test"]["angle_deg"]
+    assert cal._existing_chute(c, angle, m, "effective") == (None, "not run")
+    scene = cc.chute_scene(powder, cal.rheology_of(c), angle, m["holdup_kg_m2"], m["phi_bulk"],
+                           powder.chute.continuum_time_s, "effective")
+    here = cc.run_dir(f"calibration/{powder.name}", "continuum", cc.level_name(angle, "effective"))
+    rec = RunRecord(scene=scene.name, scene_hash=scene_hash(scene), engine="continuum",
+                    engine_version="test", level=here.name, code_hash=cc.code_hash(), status="complete")
+    rec.write(here)
+    assert cal._existing_chute(c, angle, m, "effective")[0] is not None
+    rec.code_hash = "0" * 16
+    rec.write(here)
+    found, why = cal._existing_chute(c, angle, m, "effective")
+    assert found is None and why.startswith("stale: continuum or chute code changed"), why
