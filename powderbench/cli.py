@@ -231,6 +231,18 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
         _complain(f"INVALID --check-angle = {unknown[0]:g} deg: allowed the powder's chute angles "
                   f"{', '.join(f'{a:g}' for a in sorted(powder.chute.angles_deg))} deg")
         return 2
+    # a check the powder file does not list would run nothing: refused, naming the file's list
+    for option, given, listed, unit in (
+            ("--check-closure", args.check_closure or (), powder.chute.continuum_closure, ""),
+            ("--check-cells", args.check_cells or (), powder.chute.continuum_cell_diameters,
+             " particle diameters")):
+        shown_list = [f"{x:g}" if isinstance(x, float) else x for x in listed]
+        for g in given:
+            value = f"{g:g}" if isinstance(g, float) else g
+            if value not in shown_list:
+                _complain(f"INVALID {option} = {value}{unit}: allowed the powder file's chute list "
+                          f"{', '.join(shown_list)}{unit} (powders/{powder.name}.toml)")
+                return 2
     if args.hoppers:
         from .calibration import hoppers
         failed = hoppers.run_missing(args.jobs) if args.run else 0
@@ -247,11 +259,12 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     # the continuum's check needs the chutes' fit, not the draining box
     if not [r for r in failed if r in result.chutes + result.walls] and not args.no_continuum:
         cal.check_continuum(result, force=args.force, run_missing=not args.report_only,
-                            angles_deg=args.check_angle, closures=args.check_closure)
+                            angles_deg=args.check_angle, closures=args.check_closure,
+                            cells=args.check_cells)
     path = None
-    if args.check_angle or args.check_closure:
-        print("--check-angle / --check-closure: a partial check; the calibrated file is written "
-              "by a run over every angle and closure")
+    if args.check_angle or args.check_closure or args.check_cells:
+        print("--check-angle / --check-closure / --check-cells: a partial check; the calibrated "
+              "file is written by a run over every angle, closure and cell size")
     elif not failed and not args.report_only:
         path = cal.write_calibrated(result)
     cal.print_summary(result, path)
@@ -659,6 +672,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--check-closure", action="append", choices=CHUTE_CLOSURES,
                    help="run the continuum's chute check with this closure only (repeatable, as "
                         "--check-angle)")
+    p.add_argument("--check-cells", type=float, action="append", metavar="D",
+                   help="run the continuum's chute check at this cell size only, in particle "
+                        "diameters (repeatable, as --check-angle; one of the powder file's "
+                        "chute.continuum_cell_diameters)")
     p.add_argument("--run", action="store_true", help="with --hoppers: run the missing runs first")
     p.add_argument("--jobs", type=int, default=1, help="with --hoppers --run: runs at a time")
     p.set_defaults(func=cmd_calibrate)

@@ -70,10 +70,17 @@ def main(run: Path) -> int:
         return c_fr * (eta * max(x - alpha_fr, 0.0) ** (eta - 1) * (alpha_max - x)
                        + p_exp * max(x - alpha_fr, 0.0) ** eta) / max(alpha_max - x, delta) ** (p_exp + 1)
 
-    load = np.zeros(len(a))           # the solver's force, face by face from the top
+    # the solver's force face by face from the top, discretised as it is: cell values
+    # interpolated linearly to the faces (on this uniform mesh, the mean of the two cells),
+    # the Theta part faded where the layer is dilute (granularTemperaturePressure's guard)
+    dense_alpha = float(case.file("constant/granularPressureGradient").get("alphaDense", 0.1))
+    dense = np.clip((a - 0.5 * dense_alpha) / (0.5 * dense_alpha), 0.0, 1.0)
+    p_prime = th * lun_prime(a) + np.array([p_f_prime(x) for x in a])
+    load = np.zeros(len(a))
     for j in range(len(a) - 2, -1, -1):
-        am, tm, da = 0.5 * (a[j] + a[j + 1]), 0.5 * (th[j] + th[j + 1]), a[j] - a[j + 1]
-        load[j] = load[j + 1] + (tm * lun_prime(am) + p_f_prime(am)) * da + lun(am) * (th[j] - th[j + 1])
+        face = slice(j, j + 2)
+        load[j] = load[j + 1] + p_prime[face].mean() * (a[j] - a[j + 1]) \
+            + dense[face].mean() * lun(a[face]).mean() * (th[j] - th[j + 1])
     above = np.cumsum(a[::-1])[::-1] - 0.5 * a          # alpha integrated above each row centre, in cells
     print(f"{run}: t = {last.time:g} s; rows of {COLUMNS} cells from the base, {1e3 * dz:.3g} mm tall")
     print("row  alpha   Theta (m2/s2)  u (m/s)  weight above (Pa)  kinetic p (Pa)  kinetic / weight"

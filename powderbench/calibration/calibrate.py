@@ -105,16 +105,17 @@ def rheology_of(c: Calibration) -> dict:
 
 
 def _existing_chute(c: Calibration, angle: float, m: dict, restitution: str,
-                    closure: str = "muI") -> tuple[RunRecord | None, str]:
-    """The continuum chute of this angle, restitution and closure as it stands (results/,
+                    closure: str = "muI", cells: float = 1.0) -> tuple[RunRecord | None, str]:
+    """The continuum chute of this angle, restitution, closure and cell size (in diameters)
+    as it stands (results/,
     else the archive) when it is complete and current, else None and why: 'not run', or
     'stale' with what changed since the run. Runs nothing."""
     from ..scenes import scene_hash
     from . import continuum_chute as cc
     scene = cc.chute_scene(c.powder, rheology_of(c), angle, m["holdup_kg_m2"], m["phi_bulk"],
-                           c.powder.chute.continuum_time_s, restitution)
+                           c.powder.chute.continuum_time_s, restitution, cells)
     here = cc.run_dir(f"calibration/{c.powder.name}", "continuum",
-                      cc.level_name(angle, restitution, closure))
+                      cc.level_name(angle, restitution, closure, cells))
     rec = current_record(here, lambda rec: rec.scene_hash == scene_hash(scene) and not cc.stale(rec))
     if rec is not None:
         return rec, ""
@@ -139,39 +140,44 @@ def current_record(here: Path, same) -> RunRecord | None:
 
 def check_continuum(c: Calibration, force: bool = False, run_missing: bool = True,
                     angles_deg: list[float] | None = None,
-                    closures: list[str] | None = None) -> list[dict]:
+                    closures: list[str] | None = None,
+                    cells: list[float] | None = None) -> list[dict]:
     """Each steady DEM chute through the continuum with the fitted mu(I), at the DEM
     layer's hold-up and bulk packing, with each kinetic-theory restitution of the powder
-    file (chute.continuum_restitution): (angle, restitution, DEM and continuum
+    file (chute.continuum_restitution), closure and cell size: (angle, restitution, DEM and continuum
     depth-averaged velocity, their ratio, within CHECK_TOLERANCE). Without `run_missing`
     only the chutes already run are read (the others are rows saying so); with
-    `angles_deg` or `closures` only those angles or closures run (the others are read)."""
+    `angles_deg`, `closures` or `cells` only those run (the others are read)."""
     from . import continuum_chute
     rows = []
     if c.mu_I is None:
         return rows
     steady = [r for r in c.chutes if measures(r).get("status") == "steady"]
-    choices = [(e_choice, closure) for closure in c.powder.chute.continuum_closure
+    choices = [(e_choice, closure, size) for size in c.powder.chute.continuum_cell_diameters
+               for closure in c.powder.chute.continuum_closure
                for e_choice in c.powder.chute.continuum_restitution]
-    for choice, closure in choices:
+    for choice, closure, size in choices:
         e = kinetic_restitution(choice, c.powder.dem.restitution, c.powder.dem.sliding_friction)
         for r in steady:
             m = measures(r)
             angle = r.extra["test"]["angle_deg"]
             row = {"angle_deg": angle, "restitution": choice, "closure": closure,
+                   "cell_diameters": size,
                    "kinetic_restitution": e, "dem_m_s": m["mean_velocity_m_s"]}
             chosen = (angles_deg is None or any(math.isclose(angle, a) for a in angles_deg)) and \
-                (closures is None or closure in closures)
+                (closures is None or closure in closures) and \
+                (cells is None or any(math.isclose(size, x) for x in cells))
             if run_missing and chosen:
                 rec = continuum_chute.run_chute(c.powder, rheology_of(c), angle, m["holdup_kg_m2"],
                                                 m["phi_bulk"], c.powder.chute.continuum_time_s,
                                                 c.powder.chute.steady_window_s, force=force,
-                                                restitution=choice, closure=closure)
+                                                restitution=choice, closure=closure,
+                                                cell_diameters=size)
                 archive_one(continuum_chute.run_dir(f"calibration/{c.powder.name}", "continuum",
-                                                    continuum_chute.level_name(angle, choice, closure)),
+                                                    continuum_chute.level_name(angle, choice, closure, size)),
                             continuum_chute.stale)
             else:
-                rec, why = _existing_chute(c, angle, m, choice, closure)
+                rec, why = _existing_chute(c, angle, m, choice, closure, size)
                 if rec is None:
                     rows.append({**row, "continuum_m_s": math.nan, "ratio": math.nan,
                                  "continuum_change_over_window": math.nan, "within": None,
@@ -236,20 +242,21 @@ def calibrated_text(c: Calibration) -> str:
         lines += ["[repose]", f"angle_deg = {a['angle_deg']!r}", f"standard_error_deg = {a['angle_se_deg']!r}",
                   f"at_rest = {_toml_value(bool(a['at_rest']))}", ""]
     if c.checks:
-        # a restitution and closure pass only when every steady angle was checked and each
-        # is within
-        pairs = list(dict.fromkeys((r["restitution"], r.get("closure", "muI")) for r in c.checks))
-        passing = [f"{e} {cl}" for e, cl in pairs
-                   if all(r["within"] is True for r in c.checks
-                          if (r["restitution"], r.get("closure", "muI")) == (e, cl))]
+        # a restitution, closure and cell size pass only when every steady angle was checked
+        # and each is within
+        def key(r):
+            return r["restitution"], r.get("closure", "muI"), r.get("cell_diameters", 1.0)
+        passing = [f"{e} {cl} cells {n:g} d" for e, cl, n in dict.fromkeys(map(key, c.checks))
+                   if all(r["within"] is True for r in c.checks if key(r) == (e, cl, n))]
         lines += ["[check]", f"tolerance = {CHECK_TOLERANCE!r}", f"passed = {_toml_value(bool(passing))}",
                   "passed_with = " + _toml_value(passing),
                   "angles_deg = " + _toml_value([r["angle_deg"] for r in c.checks]),
                   "restitution = " + _toml_value([r["restitution"] for r in c.checks]),
                   "closure = " + _toml_value([r.get("closure", "muI") for r in c.checks]),
+                  "cell_diameters = " + _toml_value([r.get("cell_diameters", 1.0) for r in c.checks]),
                   "kinetic_restitution = " + _toml_value([r["kinetic_restitution"] for r in c.checks]),
                   "ratio_continuum_to_dem = " + _toml_value([r["ratio"] for r in c.checks]),
-                  "checked = " + _toml_value([r["status"] != "not run" for r in c.checks]), ""]
+                  "checked = " + _toml_value([r["status"] not in ("not run", "stale") for r in c.checks]), ""]
     lines += ["[provenance]", f'commit = "{commit}"', f"tree_clean = {_toml_value(bool(clean))}",
               f'code_hash = "{run.code_hash()}"',
               f'fit = "{fit.__name__}: scipy.optimize.curve_fit of I(mu), sigma = spread of I over the layer"',
@@ -320,11 +327,11 @@ def summary_lines(c: Calibration) -> list[str]:
                 "each also with the Sinclair-Jackson g0prime made the derivative of the g0 the "
                 "solver caps at alphaMinFriction ('CappedG0': v1912's is not, so its particle-"
                 "pressure force carries more load than the pressure it reports).", "",
-                "| angle (deg) | restitution | closure | DEM (m/s) | continuum (m/s) | ratio | continuum still changing by | within? |",
-                "|---|---|---|---|---|---|---|---|"]
+                "| angle (deg) | restitution | closure | cell (d) | DEM (m/s) | continuum (m/s) | ratio | continuum still changing by | within? |",
+                "|---|---|---|---|---|---|---|---|---|"]
         for r in c.checks:
             out.append(f"| {r['angle_deg']:g} | {r['restitution']} {r['kinetic_restitution']:.3f} | "
-                       f"{r.get('closure', 'muI')} | "
+                       f"{r.get('closure', 'muI')} | {r.get('cell_diameters', 1.0):g} | "
                        f"{r['dem_m_s']:.3g} | {r['continuum_m_s']:.3g} | "
                        f"{r['ratio']:.3f} | {r['continuum_change_over_window']:+.1%} | "
                        f"{r['status'] if r['status'] in ('not run', 'stale') else '-' if r['within'] is None else 'yes' if r['within'] else 'no'} |")

@@ -96,21 +96,26 @@ def stale(rec: RunRecord) -> str:
         f"continuum or chute code changed since the run (code hash {rec.code_hash}; now {now})"
 
 
-def level_name(angle_deg: float, restitution: str = "dem", closure: str = "muI") -> str:
-    """The run's folder: chute_<angle>deg, with _e_effective for the effective restitution
-    and _<closure> for a closure other than the engine's mu(I)."""
+def level_name(angle_deg: float, restitution: str = "dem", closure: str = "muI",
+               cell_diameters: float = CELL_DIAMETERS) -> str:
+    """The run's folder: chute_<angle>deg, with _e_effective for the effective restitution,
+    _<closure> for a closure other than the engine's mu(I) and _cells<n> for cells other than
+    CELL_DIAMETERS diameters."""
     return (f"chute_{angle_deg:g}deg" + ("" if restitution == "dem" else f"_e_{restitution}")
-            + ("" if closure == "muI" else f"_{closure}"))
+            + ("" if closure == "muI" else f"_{closure}")
+            + ("" if math.isclose(cell_diameters, CELL_DIAMETERS) else f"_cells{cell_diameters:g}"))
 
 
 def chute_scene(powder: PowderFile, rheology: dict, angle_deg: float, holdup_kg_m2: float,
-                packing: float, simulated_time_s: float, restitution: str = "dem"):
+                packing: float, simulated_time_s: float, restitution: str = "dem",
+                cell_diameters: float = CELL_DIAMETERS):
     """The layer as a scene of the continuum: a plane box, gravity rotated by the angle,
-    kinetic theory with the DEM's restitution or the effective one (restitution.py)."""
+    kinetic theory with the DEM's restitution or the effective one (restitution.py), square
+    cells cell_diameters across."""
     e = kinetic_restitution(restitution, powder.dem.restitution, powder.dem.sliding_friction)
     d = powder.material.mean_diameter_m
     layer = holdup_kg_m2 / (powder.material.solid_density_kg_m3 * packing)
-    cell = CELL_DIAMETERS * d
+    cell = cell_diameters * d
     height = math.ceil(HEADROOM * layer / cell) * cell
     width = COLUMNS * cell
     th = math.radians(angle_deg)
@@ -224,14 +229,15 @@ def library_ready() -> None:
 
 def run_chute(powder: PowderFile, rheology: dict, angle_deg: float, holdup_kg_m2: float,
               packing: float, simulated_time_s: float, window_s: float,
-              force: bool = False, restitution: str = "dem", closure: str = "muI") -> RunRecord:
+              force: bool = False, restitution: str = "dem", closure: str = "muI",
+              cell_diameters: float = CELL_DIAMETERS) -> RunRecord:
     """One continuum chute (reused when done): run.json with its depth-averaged velocity
     over the last window_s, timeseries.csv with the velocity against time."""
     if closure not in CLOSURES:
         raise ValueError(f"closure = {closure!r}: allowed {', '.join(CLOSURES)}")
     scene = chute_scene(powder, rheology, angle_deg, holdup_kg_m2, packing, simulated_time_s,
-                        restitution)
-    level_dir = level_name(angle_deg, restitution, closure)
+                        restitution, cell_diameters)
+    level_dir = level_name(angle_deg, restitution, closure, cell_diameters)
     out = run_dir(f"calibration/{powder.name}", "continuum", level_dir)
     record = RunRecord(scene=f"calibration/{powder.name}", scene_hash=scene_hash(scene),
                        engine="continuum", engine_version=solver_version(),
@@ -295,7 +301,7 @@ def run_chute(powder: PowderFile, rheology: dict, angle_deg: float, holdup_kg_m2
         late = series[series.t_s >= series.t_s.iloc[-1] - window_s]
         record.simulated_s = float(series.t_s.iloc[-1])
         record.extra = {"angle_deg": angle_deg, "holdup_kg_m2": holdup_kg_m2, "packing": packing,
-                        "closure": closure,
+                        "closure": closure, "cell_diameters": cell_diameters,
                         "restitution_choice": restitution, "kinetic_restitution": scene.powder.restitution,
                         "fill_top_m": top, "initial_mass_kg": m0, "rheology": rheology,
                         "mean_velocity_m_s": float(late.mean_velocity_m_s.mean()),

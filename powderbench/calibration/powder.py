@@ -64,6 +64,18 @@ class ChuteTests(_Strict):
                     "frictional pressure, and/or mu(I) on the whole particle pressure; either with "
                     "the Sinclair-Jackson g0prime made consistent with its capped g0 ('CappedG0'; "
                     "calibration/continuum_chute.py CLOSURES)")
+    continuum_cell_diameters: tuple[float, ...] = Field(
+        (1.0,),
+        description="the cell size of the continuum's chutes, in particle diameters (several: a "
+                    "mesh ladder of the check), each in [0.25, 2]")
+
+    @model_validator(mode="after")
+    def _cells(self):
+        bad = [c for c in self.continuum_cell_diameters if not 0.25 <= c <= 2]
+        if bad or not self.continuum_cell_diameters:
+            raise ValueError(f"continuum_cell_diameters = {list(self.continuum_cell_diameters)}: "
+                             "allowed one or more cell sizes in [0.25, 2] particle diameters")
+        return self
 
     @model_validator(mode="after")
     def _angles(self):
