@@ -10,6 +10,8 @@ Jop, Forterre & Pouliquen's (2006) glass-bead mu(I) (mu_s 0.382, mu_2 0.643, I0 
   half the Coulomb rate g (sin - mu_2 cos) = 1.47 m/s2 (half: its shear still builds up
   from rest over the first tenth of a second).
 - The run is periodic: the mass in the domain stays the fill's (no patch drains it).
+- The closures' pressure carries the sheared layer's weight only with the g0prime that is
+  the derivative of v1912's capped g0 (calibration/openfoam/pbCappedRadial).
 """
 import math
 
@@ -116,9 +118,10 @@ def test_the_consistent_g0prime_lets_the_reported_pressure_carry_the_layer(beads
     force holds the sheared layer while the kinetic plus frictional pressure that the
     closures see falls short of its weight; with the consistent g0prime the layer packs
     denser and the reported pressure holds it. At 26 deg after 1 s the base row is dense
-    (alpha above alphaMinFriction 0.5) and agitated, and the reported pressure at the base
-    is within 8% of the weight with the capped g0prime and more than 8% short of it with
-    v1912's (measured: STOCK and CAPPED; in the 8 s check 0.86 and 0.95)."""
+    (alpha above alphaMinFriction 0.5) and agitated; its reported pressure is the weight to
+    7% with the capped g0prime (the rest: the free surface, whose one-cell jump in alpha
+    the force's face interpolation spreads) and at least 4% further short of it with
+    v1912's (measured: 0.97 and 0.90; in the 8 s check at 26 deg 0.96 and 0.86)."""
     rows = {}
     for closure in ("muITotalPressure", "muITotalPressureCappedG0"):
         rec = _run(beads, 26.0, closure, time_s=1.0)
@@ -129,5 +132,5 @@ def test_the_consistent_g0prime_lets_the_reported_pressure_carry_the_layer(beads
         (out / "case" / "log.twoPhaseEulerFoam").read_text()
     stock, capped = rows["muITotalPressure"], rows["muITotalPressureCappedG0"]
     assert all(r["alpha"] > 0.5 and r["theta"] > 0 for r in rows.values()), rows
-    assert abs(capped["reported"] - 1) < 0.08, rows
-    assert stock["reported"] < 0.92, rows
+    assert abs(capped["reported"] - 1) < 0.07, rows
+    assert stock["reported"] < capped["reported"] - 0.04, rows
