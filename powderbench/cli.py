@@ -232,16 +232,17 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
                   f"{', '.join(f'{a:g}' for a in sorted(powder.chute.angles_deg))} deg")
         return 2
     # a check the powder file does not list would run nothing: refused, naming the file's list
-    for option, given, listed, unit in (
-            ("--check-closure", args.check_closure or (), powder.chute.continuum_closure, ""),
-            ("--check-cells", args.check_cells or (), powder.chute.continuum_cell_diameters,
+    chute = powder.chute
+    for option, given, listed, same, unit in (
+            ("--check-closure", args.check_closure, chute.continuum_closure, str.__eq__, ""),
+            ("--check-cells", args.check_cells, chute.continuum_cell_diameters, math.isclose,
              " particle diameters")):
-        shown_list = [f"{x:g}" if isinstance(x, float) else x for x in listed]
-        for g in given:
-            value = f"{g:g}" if isinstance(g, float) else g
-            if value not in shown_list:
-                _complain(f"INVALID {option} = {value}{unit}: allowed the powder file's chute list "
-                          f"{', '.join(shown_list)}{unit} (powders/{powder.name}.toml)")
+        for g in given or ():
+            if not any(same(g, x) for x in listed):
+                _complain(f"INVALID {option} = {g:g}{unit}" if unit else f"INVALID {option} = {g}")
+                _complain(f"  allowed the powder file's chute list: "
+                          f"{', '.join(x if isinstance(x, str) else f'{x:g}' for x in listed)}{unit} "
+                          f"(powders/{powder.name}.toml)")
                 return 2
     if args.hoppers:
         from .calibration import hoppers

@@ -5,17 +5,18 @@ the base (the mesh's cells are in rows of continuum_chute.COLUMNS); and the norm
 stress three ways:
 - the weight of the layer above (rho_s g cos(theta) int alpha dz, what a steady uniform
   layer carries);
-- the pressure the closures see: Lun et al. (1984) kinetic pressure p_k = rho_s alpha
-  Theta (1 + 2 (1 + e) alpha g0), with the Sinclair-Jackson g0 as OpenFOAM v1912 computes
-  it (alpha capped at alphaMinFriction), plus the Johnson-Jackson-Schaeffer frictional
-  pressure p_f of the case's coefficients;
+- the particle pressure as the model reports it: Lun et al. (1984) kinetic pressure
+  p_k = rho_s alpha Theta (1 + 2 (1 + e) alpha g0), with the Sinclair-Jackson g0 as
+  OpenFOAM v1912 computes it (alpha capped at alphaMinFriction), plus the
+  Johnson-Jackson-Schaeffer frictional pressure p_f of the case's coefficients (the
+  muITotalPressure closures take mu(I) on p_k + p_f, the engine's muI on p_f alone);
 - the load the solver's momentum equation carries: its particle-pressure force
   pPrime d(alpha)/dz + P d(Theta)/dz (powderbench's Theta-gradient term) integrated from
   the top, with pPrime's g0prime as the case's radial model computes it (v1912's
   SinclairJackson: the uncapped derivative at the cap above alphaMinFriction;
   SinclairJacksonCapped: zero there).
-In a steady layer the solver's load is the weight; where the closures' pressure is
-less, mu(I) on it sees less than the load.
+In a steady layer the solver's load is the weight; where p_k + p_f is less, mu(I) on it
+sees less than the load.
 
     .venv/bin/python scripts/chute-profile.py results/calibration/glass_beads_3mm/continuum/chute_26deg_e_effective
 """
@@ -72,7 +73,7 @@ def main(run: Path) -> int:
 
     # the solver's force face by face from the top, discretised as it is: cell values
     # interpolated linearly to the faces (on this uniform mesh, the mean of the two cells),
-    # the Theta part faded where the layer is dilute (granularTemperaturePressure's guard)
+    # the Theta part faded by the more dilute cell (granularTemperaturePressure's guard)
     dense_alpha = float(case.file("constant/granularPressureGradient").get("alphaDense", 0.1))
     dense = np.clip((a - 0.5 * dense_alpha) / (0.5 * dense_alpha), 0.0, 1.0)
     p_prime = th * lun_prime(a) + np.array([p_f_prime(x) for x in a])
@@ -80,7 +81,7 @@ def main(run: Path) -> int:
     for j in range(len(a) - 2, -1, -1):
         face = slice(j, j + 2)
         load[j] = load[j + 1] + p_prime[face].mean() * (a[j] - a[j + 1]) \
-            + dense[face].mean() * lun(a[face]).mean() * (th[j] - th[j + 1])
+            + dense[face].min() * lun(a[face]).mean() * (th[j] - th[j + 1])
     above = np.cumsum(a[::-1])[::-1] - 0.5 * a          # alpha integrated above each row centre, in cells
     print(f"{run}: t = {last.time:g} s; rows of {COLUMNS} cells from the base, {1e3 * dz:.3g} mm tall")
     print("row  alpha   Theta (m2/s2)  u (m/s)  weight above (Pa)  kinetic p (Pa)  kinetic / weight"

@@ -105,13 +105,14 @@ def rheology_of(c: Calibration) -> dict:
 
 
 def _existing_chute(c: Calibration, angle: float, m: dict, restitution: str,
-                    closure: str = "muI", cells: float = 1.0) -> tuple[RunRecord | None, str]:
+                    closure: str = "muI", cells: float | None = None) -> tuple[RunRecord | None, str]:
     """The continuum chute of this angle, restitution, closure and cell size (in diameters)
     as it stands (results/,
     else the archive) when it is complete and current, else None and why: 'not run', or
     'stale' with what changed since the run. Runs nothing."""
     from ..scenes import scene_hash
     from . import continuum_chute as cc
+    cells = cc.CELL_DIAMETERS if cells is None else cells
     scene = cc.chute_scene(c.powder, rheology_of(c), angle, m["holdup_kg_m2"], m["phi_bulk"],
                            c.powder.chute.continuum_time_s, restitution, cells)
     here = cc.run_dir(f"calibration/{c.powder.name}", "continuum",
@@ -120,9 +121,12 @@ def _existing_chute(c: Calibration, angle: float, m: dict, restitution: str,
     if rec is not None:
         return rec, ""
     old = current_record(here, lambda rec: True)
-    if old is None:
-        return None, "not run"
-    return None, "stale: " + (cc.stale(old) or "its scene (the fit, the layer or the powder) changed")
+    if old is not None:
+        return None, "stale: " + (cc.stale(old) or "its scene (the fit, the layer or the powder) changed")
+    if (here / "run.json").exists():       # ran here and did not complete
+        last = RunRecord.read(here)
+        return None, f"{last.status}: {last.message.strip()[:200]}"
+    return None, "not run"
 
 
 def current_record(here: Path, same) -> RunRecord | None:
@@ -334,12 +338,13 @@ def summary_lines(c: Calibration) -> list[str]:
                        f"{r.get('closure', 'muI')} | {r.get('cell_diameters', 1.0):g} | "
                        f"{r['dem_m_s']:.3g} | {r['continuum_m_s']:.3g} | "
                        f"{r['ratio']:.3f} | {r['continuum_change_over_window']:+.1%} | "
-                       f"{r['status'] if r['status'] in ('not run', 'stale') else '-' if r['within'] is None else 'yes' if r['within'] else 'no'} |")
+                       f"{r['status'] if r['within'] is None else 'yes' if r['within'] else 'no'} |")
         stale = [r for r in c.checks if r["status"] == "stale"]
         if stale:
             out += ["", f"{len(stale)} stale: run once, but the continuum, the chute's code or its "
                         f"scene changed since (each row's message says which); rerun with "
-                        f"`powderbench calibrate {c.powder.name} --check-angle A --check-closure C`."]
+                        f"`powderbench calibrate {c.powder.name} --check-angle A --check-closure C "
+                        f"--check-cells N`."]
     return out
 
 

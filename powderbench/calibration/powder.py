@@ -71,10 +71,11 @@ class ChuteTests(_Strict):
 
     @model_validator(mode="after")
     def _cells(self):
-        bad = [c for c in self.continuum_cell_diameters if not 0.25 <= c <= 2]
-        if bad or not self.continuum_cell_diameters:
-            raise ValueError(f"continuum_cell_diameters = {list(self.continuum_cell_diameters)}: "
-                             "allowed one or more cell sizes in [0.25, 2] particle diameters")
+        sizes = self.continuum_cell_diameters
+        bad = [c for c in sizes if not 0.25 <= c <= 2]
+        if bad or not sizes or len(set(sizes)) < len(sizes):
+            raise ValueError(f"continuum_cell_diameters = {list(sizes)}: allowed one or more "
+                             "different cell sizes in [0.25, 2] particle diameters")
         return self
 
     @model_validator(mode="after")

@@ -121,7 +121,8 @@ def test_the_consistent_g0prime_lets_the_reported_pressure_carry_the_layer(beads
     (alpha above alphaMinFriction 0.5) and agitated; its reported pressure is the weight to
     7% with the capped g0prime (the rest: the free surface, whose one-cell jump in alpha
     the force's face interpolation spreads) and at least 4% further short of it with
-    v1912's (measured: 0.97 and 0.90; in the 8 s check at 26 deg 0.96 and 0.86)."""
+    v1912's (measured: 0.97 and 0.90; in the 8 s check at 26 deg 0.96 and 0.86), while the
+    solver's integrated force is the weight in both."""
     rows = {}
     for closure in ("muITotalPressure", "muITotalPressureCappedG0"):
         rec = _run(beads, 26.0, closure, time_s=1.0)
@@ -132,5 +133,9 @@ def test_the_consistent_g0prime_lets_the_reported_pressure_carry_the_layer(beads
         (out / "case" / "log.twoPhaseEulerFoam").read_text()
     stock, capped = rows["muITotalPressure"], rows["muITotalPressureCappedG0"]
     assert all(r["alpha"] > 0.5 and r["theta"] > 0 for r in rows.values()), rows
+    # the momentum balance: either way the solver's force holds the layer (to 10%: the layer
+    # still settles at 1 s, and the script reads the force's face interpolation; measured
+    # 1.03 to 1.07)
+    assert all(abs(r["solver"] - 1) < 0.10 for r in rows.values()), rows
     assert abs(capped["reported"] - 1) < 0.07, rows
     assert stock["reported"] < capped["reported"] - 0.04, rows

@@ -170,7 +170,9 @@ def test_a_chute_check_made_by_other_code_is_stale_not_missing(tmp_path, monkeyp
     monkeypatch.setattr(cc, "run_dir", lambda *parts: tmp_path.joinpath(*[p for p in parts if p]))
     powder = load_powder("glass_beads_3mm")
     c = cal.calibrate(powder, cal.recorded(powder))
-    steady = next(r for r in c.chutes if measures(r).get("status") == "steady")
+    steady = [r for r in c.chutes if measures(r).get("status") == "steady"]
+    assert steady, "needs the archived DEM chutes of glass_beads_3mm (benchmarks/calibration/)"
+    steady = steady[0]
     m, angle = measures(steady), steady.extra["test"]["angle_deg"]
     assert cal._existing_chute(c, angle, m, "effective") == (None, "not run")
     scene = cc.chute_scene(powder, cal.rheology_of(c), angle, m["holdup_kg_m2"], m["phi_bulk"],

@@ -90,12 +90,12 @@ def test_a_check_angle_the_powder_never_ran_is_refused_before_any_run(capsys):
     assert "--check-angle = 31 deg" in err and "24, 25, 26, 26.5, 27, 27.5, 28, 29, 30 deg" in err
 
 
-def test_a_check_cell_size_or_closure_the_powder_file_does_not_list_is_refused(capsys):
-    # --check-cells and --check-closure filter the powder file's lists: a value outside them
-    # would run nothing, so it is refused before any run, naming the list and the file
+def test_a_check_cell_size_the_powder_file_does_not_list_is_refused(capsys):
+    # --check-cells filters the powder file's list of cell sizes: a value outside it would
+    # run nothing, so it is refused before any run, naming the list and the file
     assert main(["calibrate", "glass_beads_3mm", "--check-cells", "0.7"]) == 2
     err = capsys.readouterr().err
-    assert "--check-cells = 0.7 particle diameters" in err and "list 1, 0.5 particle diameters" in err
+    assert "--check-cells = 0.7 particle diameters" in err and "chute list: 1, 0.5 particle diameters" in err
     assert "powders/glass_beads_3mm.toml" in err
 
 
