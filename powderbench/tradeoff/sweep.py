@@ -124,10 +124,13 @@ def _command(task: Task, force: bool, np_ranks: int) -> list[str]:
 
 def run_tasks(tasks: list[Task], jobs: int = 1, force: bool = False, np_ranks: int = 1,
               out=sys.stdout) -> float:
-    """Run the rungs, `jobs` at a time; returns the wall time. Ctrl-C reaches the children
-    (same process group): their runners record 'interrupted', and the next call resumes."""
+    """Run the rungs, `jobs` at a time; returns the wall time. An interrupt (Ctrl-C, or
+    SIGTERM turned into one by the command line) stops the children too: Ctrl-C reaches
+    them through the process group, a SIGTERM to this process alone is passed on; their
+    runners record 'interrupted', and the next call resumes."""
     LOGS.mkdir(parents=True, exist_ok=True)
     lock = threading.Lock()
+    live: set[subprocess.Popen] = set()
     # finest rungs first: they cost the most (the continuum's finest ~10x its coarsest),
     # and starting the long ones first keeps all `jobs` slots busy to the end
     queue = sorted(tasks, key=lambda t: -t.rung.index)
@@ -143,10 +146,18 @@ def run_tasks(tasks: list[Task], jobs: int = 1, force: bool = False, np_ranks: i
             start = time.monotonic()
             tally.started()
             with open(task.log, "w") as log:
-                proc = subprocess.Popen(_command(task, force, np_ranks), cwd=REPO, stdout=log,
-                                        stderr=subprocess.STDOUT,
-                                        env=dict(os.environ, PYTHONUNBUFFERED="1"))
+                with lock:
+                    if stopping.is_set():
+                        return
+                    proc = subprocess.Popen(_command(task, force, np_ranks), cwd=REPO, stdout=log,
+                                            stderr=subprocess.STDOUT,
+                                            env=dict(os.environ, PYTHONUNBUFFERED="1"))
+                    live.add(proc)
                 task.rc = proc.wait()
+                with lock:
+                    live.discard(proc)
+                if stopping.is_set():
+                    return
             task.seconds = time.monotonic() - start
             _read_back(task)
             record_provenance(task.rung)
@@ -157,13 +168,42 @@ def run_tasks(tasks: list[Task], jobs: int = 1, force: bool = False, np_ranks: i
                       f"{task.seconds:.0f} s wall" + (f" — {task.message}" if task.message else "")
                       + f"  [{shown(task.log)}]\n  {progress}", file=out, flush=True)
 
+    stopping = threading.Event()
     threads = [threading.Thread(target=worker, daemon=True) for _ in range(max(1, jobs))]
     for t in threads:
         t.start()
-    for t in threads:
-        while t.is_alive():
-            t.join(timeout=0.5)
+    try:
+        for t in threads:
+            while t.is_alive():
+                t.join(timeout=0.5)
+    except KeyboardInterrupt:
+        with lock:
+            stopping.set()
+            running = list(live)
+        _stop_children(running)
+        raise
     return time.monotonic() - t0
+
+
+#: how long interrupted rungs have to record themselves before they are killed (a runner
+#: stops its solver within supervise.STOP_GRACE_S of a SIGTERM)
+CHILD_STOP_S = 120.0
+
+
+def _stop_children(procs: list[subprocess.Popen]) -> None:
+    """SIGTERM to the rungs still running (a Ctrl-C has reached them already: they get a
+    moment first), then wait for them to record 'interrupted'."""
+    deadline = time.monotonic() + 2.0
+    for proc in procs:
+        try:
+            proc.wait(timeout=max(0.0, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            proc.terminate()
+    for proc in procs:
+        try:
+            proc.wait(timeout=CHILD_STOP_S)
+        except subprocess.TimeoutExpired:
+            proc.kill()
 
 
 def _read_back(task: Task) -> None:
