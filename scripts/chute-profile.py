@@ -83,9 +83,16 @@ def main(run: Path) -> int:
         load[j] = load[j + 1] + p_prime[face].mean() * (a[j] - a[j + 1]) \
             + dense[face].min() * lun(a[face]).mean() * (th[j] - th[j + 1])
     above = np.cumsum(a[::-1])[::-1] - 0.5 * a          # alpha integrated above each row centre, in cells
+    # the inertial number on the weight, as the DEM's profile defines it: I = gamma d /
+    # sqrt(P / rho_s), gamma by central differences of the row velocities
+    d = float(case.file("constant/phaseProperties")["particles", "constantCoeffs", "d"])
+    shear = np.gradient(np.array([u[s][:, 0].mean() for s in rows]), dz)
+    weights = rho * 9.81 * math.cos(angle) * np.maximum(above, 1e-9) * dz
+    inertial = np.abs(shear) * d / np.sqrt(weights / rho)
     print(f"{run}: t = {last.time:g} s; rows of {COLUMNS} cells from the base, {1e3 * dz:.3g} mm tall")
     print("row  alpha   Theta (m2/s2)  u (m/s)  weight above (Pa)  kinetic p (Pa)  kinetic / weight"
-          "  frictional p (Pa)  (kinetic + frictional) / weight  solver's load / weight")
+          "  frictional p (Pa)  (kinetic + frictional) / weight  solver's load / weight"
+          "  I (weight)")
     for j, s in enumerate(rows):
         if a[j] <= 0.01:
             continue
@@ -94,7 +101,8 @@ def main(run: Path) -> int:
         print(f"{j:3d}  {a[j]:.3f}  {th[j]:.3e}      {u[s][:, 0].mean():.3f}    {weight:8.1f}"
               f"           {p_kin:8.1f}        {p_kin / weight:.2f}"
               f"              {p_f(a[j]):8.1f}           {(p_kin + p_f(a[j])) / weight:.2f}"
-              f"                          {load[j] / weight:.2f}")
+              f"                          {load[j] / weight:.2f}"
+              f"                   {inertial[j]:.3f}")
     return 0
 
 
