@@ -19,6 +19,13 @@ In a steady layer the solver's load is the weight; where p_k + p_f is less, mu(I
 sees less than the load.
 
     .venv/bin/python scripts/chute-profile.py results/calibration/glass_beads_3mm/continuum/chute_26deg_e_effective
+
+With the DEM's run of the same angle as a second argument, also the DEM's solids fraction
+and velocity averaged over each continuum row's height above the rough base's top, and
+the depth-averaged velocity of each over the layer (where the two differ: the density of
+the flowing layer, a basal shear layer, the free surface):
+
+    .venv/bin/python scripts/chute-profile.py RUN results/calibration/glass_beads_3mm/dem/chute_26deg
 """
 import math
 import sys
@@ -28,9 +35,28 @@ import numpy as np
 from foamlib import FoamCase
 
 from powderbench.calibration.continuum_chute import COLUMNS
+from powderbench.calibration.deck import BASE_DIAMETERS
+from powderbench.runs import RunRecord
 
 
-def main(run: Path) -> int:
+def dem_rows(dem_run: Path, dz: float, n_rows: int) -> tuple[np.ndarray, np.ndarray]:
+    """(phi, u) of the DEM's steady profile (calibration/measure.py, in run.json) averaged
+    over rows of height dz from the top of its frozen base."""
+    extra = RunRecord.read(dem_run).extra
+    d = float(extra["dem"]["diameter_m"])
+    z = np.asarray(extra["profile"]["z_m"]) - (BASE_DIAMETERS + 0.5) * d
+    phi, u = np.asarray(extra["profile"]["phi"]), np.asarray(extra["profile"]["u_m_s"])
+    row = np.floor(z / dz).astype(int)
+    out_phi, out_u = np.zeros(n_rows), np.zeros(n_rows)
+    for j in range(n_rows):
+        m = (row == j) & (z >= 0)
+        if m.any():
+            out_phi[j] = phi[m].mean()
+            out_u[j] = np.sum(phi[m] * u[m]) / max(np.sum(phi[m]), 1e-12)
+    return out_phi, out_u
+
+
+def main(run: Path, dem_run: Path | None = None) -> int:
     case = FoamCase(run / "case")
     last = case[-1]
     alpha = np.asarray(last["alpha.particles"].internal_field)
@@ -103,8 +129,22 @@ def main(run: Path) -> int:
               f"              {p_f(a[j]):8.1f}           {(p_kin + p_f(a[j])) / weight:.2f}"
               f"                          {load[j] / weight:.2f}"
               f"                   {inertial[j]:.3f}")
+    if dem_run is not None:
+        ux = np.array([u[s][:, 0].mean() for s in rows])
+        phi_dem, u_dem = dem_rows(dem_run, dz, len(rows) + 10)
+        print(f"\nthe DEM ({dem_run}) on the same rows above its base's top:")
+        print("row  alpha (continuum)  phi (DEM)  u continuum (m/s)  u DEM (m/s)")
+        for j in range(len(phi_dem)):
+            if max(a[j] if j < len(a) else 0.0, phi_dem[j]) <= 0.01:
+                continue
+            cont = f"{a[j]:.3f}              " if j < len(a) else "–                  "
+            cu = f"{ux[j]:.3f}              " if j < len(a) else "–                  "
+            print(f"{j:3d}  {cont} {phi_dem[j]:.3f}      {cu} {u_dem[j]:.3f}")
+        print(f"depth-averaged velocity (solids-weighted): continuum {np.sum(a * ux) / np.sum(a):.3f} m/s,"
+              f" DEM {np.sum(phi_dem * u_dem) / np.sum(phi_dem):.3f} m/s; held solids (rows x fraction):"
+              f" continuum {np.sum(a):.2f}, DEM {np.sum(phi_dem):.2f}")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(Path(sys.argv[1])))
+    sys.exit(main(Path(sys.argv[1]), Path(sys.argv[2]) if len(sys.argv) > 2 else None))

@@ -333,12 +333,24 @@ def summary_lines(c: Calibration) -> list[str]:
                 "pressure force carries more load than the pressure it reports).", "",
                 "| angle (deg) | restitution | closure | cell (d) | DEM (m/s) | continuum (m/s) | ratio | continuum still changing by | within? |",
                 "|---|---|---|---|---|---|---|---|---|"]
+        never = {}
         for r in c.checks:
+            if r["status"] == "not run":
+                # one line per closure and mesh below the table, not a row of dashes per angle
+                never.setdefault((r["restitution"], r.get("closure", "muI"), r.get("cell_diameters", 1.0)),
+                                 []).append(r["angle_deg"])
+                continue
             out.append(f"| {r['angle_deg']:g} | {r['restitution']} {r['kinetic_restitution']:.3f} | "
                        f"{r.get('closure', 'muI')} | {r.get('cell_diameters', 1.0):g} | "
-                       f"{r['dem_m_s']:.3g} | {r['continuum_m_s']:.3g} | "
-                       f"{r['ratio']:.3f} | {r['continuum_change_over_window']:+.1%} | "
+                       f"{_shown(r['dem_m_s'], '.3g')} | {_shown(r['continuum_m_s'], '.3g')} | "
+                       f"{_shown(r['ratio'], '.3f')} | {_shown(r['continuum_change_over_window'], '+.1%')} | "
                        f"{r['status'] if r['within'] is None else 'yes' if r['within'] else 'no'} |")
+        if never:
+            out += ["", "Not run yet (`powderbench calibrate "
+                        f"{c.powder.name} --check-angle A --check-closure C --check-cells N`):"]
+            out += [f"- {closure}, {cells:g} d cells, {restitution} restitution: "
+                    + ", ".join(f"{a:g}" for a in angles) + " deg"
+                    for (restitution, closure, cells), angles in never.items()]
         stale = [r for r in c.checks if r["status"] == "stale"]
         if stale:
             out += ["", f"{len(stale)} stale: run once, but the continuum, the chute's code or its "
@@ -346,6 +358,10 @@ def summary_lines(c: Calibration) -> list[str]:
                         f"`powderbench calibrate {c.powder.name} --check-angle A --check-closure C "
                         f"--check-cells N`."]
     return out
+
+
+def _shown(value: float, spec: str) -> str:
+    return format(value, spec) if math.isfinite(value) else "–"
 
 
 def print_summary(c: Calibration, path: Path | None) -> None:

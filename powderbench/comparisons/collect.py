@@ -76,6 +76,10 @@ class Run:
 
 def read_run(directory: Path, scene: str, engine: str, level: str, variant: str | None) -> Run:
     run = Run(scene, engine, level, variant, directory)
+    if not (directory / "run.json").exists():
+        # never run (or never started): not a failure of anything
+        run.message = f"no result in {shown(directory)}"
+        return run
     try:
         run.record = RunRecord.read(directory)
         run.written = (directory / "run.json").stat().st_mtime

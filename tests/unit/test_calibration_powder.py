@@ -186,3 +186,27 @@ def test_a_chute_check_made_by_other_code_is_stale_not_missing(tmp_path, monkeyp
     rec.write(here)
     found, why = cal._existing_chute(c, angle, m, "effective")
     assert found is None and why.startswith("stale: continuum or chute code changed"), why
+
+
+def test_the_check_table_lists_runs_and_names_the_checks_never_run():
+    # 48 combinations of angle, closure and mesh: a row each for what ran (or went stale),
+    # one line per closure and mesh for the rest, and no 'nan' printed for a missing number
+    import math
+    from powderbench.calibration import fit
+    powder = load_powder("glass_beads_3mm")
+
+    def check(angle, closure, status, ratio=math.nan):
+        return {"angle_deg": angle, "restitution": "effective", "kinetic_restitution": 0.64,
+                "closure": closure, "cell_diameters": 1.0, "dem_m_s": 1.0, "continuum_m_s": ratio,
+                "ratio": ratio, "continuum_change_over_window": 0.003 if math.isfinite(ratio) else math.nan,
+                "status": status, "within": (abs(ratio - 1) <= 0.1) if math.isfinite(ratio) else None,
+                "cpu_s": 0.0}
+    checks = [check(26.0, "muI", "complete", 1.05), check(30.0, "muI", "stale"),
+              check(26.0, "muICappedG0", "not run"), check(28.0, "muICappedG0", "not run")]
+    c = calibrate.Calibration(powder, [], [], None, "", fit.WallFriction(math.nan, math.nan, None, None, True),
+                              checks=checks)
+    text = "\n".join(calibrate.summary_lines(c))
+    assert "| 26 | effective 0.640 | muI | 1 | 1 | 1.05 | 1.050 | +0.3% | yes |" in text
+    assert "| 30 | effective 0.640 | muI | 1 | 1 | – | – | – | stale |" in text
+    assert "- muICappedG0, 1 d cells, effective restitution: 26, 28 deg" in text
+    assert "nan" not in text.split("The fit checked")[1]

@@ -103,3 +103,14 @@ def test_a_dem_knob_inside_the_seed_spread_is_chance(tmp_path):
     table = knobs.table_text(frame)
     marked = table[table.knob == "dem.time_step_fraction"]["vs converged rung"]
     assert marked.str.endswith("(inside the seed spread)").all()
+
+
+def test_a_rung_never_run_is_missing_not_failed(tmp_path):
+    # a rung with no run.json has not failed: the report must not tell the user it did
+    scene = load_scene("conical_hopper")
+    with results_under(tmp_path):
+        _write(scene, "standard", 0.101, 10.0)
+        frame = knobs.knob_frame(["conical_hopper"], root=tmp_path)
+    g = frame[frame.knob == "continuum.max_courant"].set_index("value")
+    assert g.status.loc[0.15] == "missing" and g.status.loc[0.6] == "missing"
+    assert g.status.loc[0.3] == "complete"
