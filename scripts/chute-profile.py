@@ -36,6 +36,7 @@ from foamlib import FoamCase
 
 from powderbench.calibration.continuum_chute import COLUMNS
 from powderbench.calibration.deck import BASE_DIAMETERS
+from powderbench.calibration.particle_pressure import ParticlePressure
 from powderbench.runs import RunRecord
 
 
@@ -65,44 +66,20 @@ def main(run: Path, dem_run: Path | None = None) -> int:
     # the mesh keeps the normal part of gravity, 9.81 cos(theta) (calibration/continuum_chute.py):
     # read from the case, so that a run still going is profiled too
     angle = math.acos(min(1.0, float(np.linalg.norm(case.file("constant/g")["value"])) / 9.81))
-    kt = case.file("constant/turbulenceProperties.particles")["RAS", "kineticTheoryCoeffs"]
-    e, alpha_max, alpha_fr = float(kt["e"]), float(kt["alphaMax"]), float(kt["alphaMinFriction"])
-    capped = str(kt["radialModel"]) == "SinclairJacksonCapped"
-    fr = kt["muICoeffs"]
-    rho = float(case.file("constant/thermophysicalProperties.particles")["mixture", "equationOfState", "rho"])
+    pp = ParticlePressure.of_case(case)
+    rho = pp.rho_kg_m3
     dz = float(case.file("system/blockMeshDict")["vertices"][3][1]) / (len(alpha) // COLUMNS)
     rows = [slice(j * COLUMNS, (j + 1) * COLUMNS) for j in range(len(alpha) // COLUMNS)]
     a = np.array([alpha[s].mean() for s in rows])
     th = np.array([theta[s].mean() for s in rows])
-
-    def g0(x):      # SinclairJacksonRadial::g0 caps alpha at alphaMinFriction
-        return 1.0 / (1.0 - np.cbrt(np.minimum(x, alpha_fr) / alpha_max))
-
-    def g0prime(x):  # SinclairJacksonRadial::g0prime, zeroed above the cap when capped
-        b = np.cbrt(np.minimum(np.maximum(x, 1e-3), alpha_fr) / alpha_max)
-        return (1.0 / (3 * alpha_max)) / (b - b * b) ** 2 * (1.0 if not capped else (x <= alpha_fr))
-
-    def lun(x):      # P of p_k = P Theta
-        return rho * x * (1 + 2 * (1 + e) * x * g0(x))
-
-    def lun_prime(x):  # LunPressure::granularPressureCoeffPrime
-        return rho * (1 + x * (1 + e) * (4 * g0(x) + 2 * g0prime(x) * x))
-
-    c_fr, eta, p_exp, delta = (float(fr[k]) for k in ("Fr", "eta", "p", "alphaDeltaMin"))
-
-    def p_f(x):      # JohnsonJacksonSchaefferFrictionalStress::frictionalPressure
-        return c_fr * max(x - alpha_fr, 0.0) ** eta / max(alpha_max - x, delta) ** p_exp
-
-    def p_f_prime(x):
-        return c_fr * (eta * max(x - alpha_fr, 0.0) ** (eta - 1) * (alpha_max - x)
-                       + p_exp * max(x - alpha_fr, 0.0) ** eta) / max(alpha_max - x, delta) ** (p_exp + 1)
+    lun, p_f = pp.lun, pp.frictional
 
     # the solver's force face by face from the top, discretised as it is: cell values
     # interpolated linearly to the faces (on this uniform mesh, the mean of the two cells),
     # the Theta part faded by the more dilute cell (granularTemperaturePressure's guard)
     dense_alpha = float(case.file("constant/granularPressureGradient").get("alphaDense", 0.1))
     dense = np.clip((a - 0.5 * dense_alpha) / (0.5 * dense_alpha), 0.0, 1.0)
-    p_prime = th * lun_prime(a) + np.array([p_f_prime(x) for x in a])
+    p_prime = th * pp.lun_prime(a) + pp.frictional_prime(a)
     load = np.zeros(len(a))
     for j in range(len(a) - 2, -1, -1):
         face = slice(j, j + 2)
