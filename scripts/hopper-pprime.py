@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """How much of a continuum hopper's particle-pressure force is v1912's g0prime at the cap.
 
-OpenFOAM v1912's SinclairJackson radial model caps alpha at alphaMinFriction in g0 but
-not in g0prime, so above the cap the pPrime that the momentum equation multiplies by
+OpenFOAM v1912's SinclairJackson radial model caps alpha at alphaMinFriction, so g0 is
+constant above it, but its g0prime stays at the value it has at the cap instead of zero;
+above the cap the pPrime that the momentum equation multiplies by
 grad(alpha) carries 2 (1 + e) g0' alpha^2 rho_s Theta that no reported pressure holds
 (README, "One powder in both engines"; the chutes measured it). This prints, for the
 cells of a written time above alphaMinFriction (the region the frictional closure acts
@@ -12,6 +13,8 @@ pressure. A share near zero says the hopper's rate does not depend on the fix; a
 share says the hopper has the chute's over-speed mechanism too.
 
     .venv/bin/python scripts/hopper-pprime.py results/conical_hopper/continuum/standard/simulated_time_s_1 [TIME]
+
+TIME is a written time of the case (default: the middle one).
 """
 import sys
 from pathlib import Path
@@ -24,13 +27,14 @@ from powderbench.continuum.foam import run_utility
 
 
 def cell_volumes(case: Path) -> np.ndarray:
-    """The mesh's cell volumes (writeCellVolumes into 0/, removed after: the run's folder
-    is left as it was)."""
-    run_utility(["postProcess", "-func", "writeCellVolumes", "-time", "0"], case, "writeCellVolumes")
+    """The mesh's cell volumes (writeCellVolumes into 0/, its field and log removed after:
+    the run's folder is left as it was)."""
+    run_utility(["postProcess", "-func", "writeCellVolumes", "-time", "0"], case, "hopperPprimeVolumes")
     try:
         return np.asarray(FoamFieldFile(case / "0/V").internal_field, float)
     finally:
         (case / "0/V").unlink(missing_ok=True)
+        (case / "log.hopperPprimeVolumes").unlink(missing_ok=True)
 
 
 def main(run: Path, time: str | None = None) -> int:
@@ -42,7 +46,7 @@ def main(run: Path, time: str | None = None) -> int:
     pp = ParticlePressure.of_case(case)
     solids = alpha * volume
     print(f"{run}: t = {step.time:g} s; the solids by the alpha of their cell:")
-    edges = [0.0, 0.3, 0.4, 0.45, pp.alpha_min_friction, 0.55, 1.0]
+    edges = sorted({0.0, 0.3, 0.4, 0.45, pp.alpha_min_friction, 0.55, 1.0})
     for lo, hi in zip(edges[:-1], edges[1:]):
         inside = (alpha > lo) & (alpha <= hi) if lo > 0 else (alpha > 0.01) & (alpha <= hi)
         print(f"  {lo:.2f} < alpha <= {hi:.2f}: {solids[inside].sum() / solids[alpha > 0.01].sum():6.1%}")

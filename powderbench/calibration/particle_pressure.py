@@ -4,8 +4,9 @@ scripts/hopper-pprime.py) that compare what the solver's momentum equation carri
 (pPrime grad(alpha)) with the pressure the frictional closure multiplies.
 
 - Sinclair-Jackson g0 with alpha capped at alphaMinFriction (SinclairJacksonRadial::g0),
-  and its g0prime as v1912 has it (the uncapped derivative at the cap) or as
-  SinclairJacksonCapped has it (zero above the cap);
+  and its g0prime as v1912 has it (above the cap held at its value at the cap, though g0 is
+  constant there) or as SinclairJacksonCapped has it (zero above the cap: the derivative
+  of the capped g0);
 - Lun et al. (1984) pressure coefficient P (p_k = P Theta) and LunPressure's pPrime part;
 - the Johnson-Jackson-Schaeffer frictional pressure and its derivative (the engine's muI
   and the calibration's muITotalPressure take both from it).

@@ -189,8 +189,8 @@ def test_a_chute_check_made_by_other_code_is_stale_not_missing(tmp_path, monkeyp
 
 
 def test_the_check_table_lists_runs_and_names_the_checks_never_run():
-    # 48 combinations of angle, closure and mesh: a row each for what ran (or went stale),
-    # one line per closure and mesh for the rest, and no 'nan' printed for a missing number
+    # a row each for what ran (or went stale), one line per closure and mesh for the checks
+    # never run, and no 'nan' printed for a missing number
     import math
     from powderbench.calibration import fit
     powder = load_powder("glass_beads_3mm")

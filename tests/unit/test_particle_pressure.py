@@ -31,6 +31,8 @@ def test_above_the_cap_only_the_capped_g0prime_is_the_slope(a):
     extra = 2 * (1 + PP.e) * PP.g0prime(a, capped=False) * a ** 2 * PP.rho_kg_m3
     assert PP.lun_prime(a, capped=False) == pytest.approx(slope + extra, rel=1e-5)
     assert extra > 0.5 * slope      # the chutes' 2.4x at 0.56 (README) is no rounding
+    # v1912 holds g0prime at its value at the cap (alpha clipped before the derivative)
+    assert PP.g0prime(a, capped=False) == PP.g0prime(PP.alpha_min_friction, capped=False)
 
 
 # below alphaMax - alphaDeltaMin (0.57): above it v1912 caps the pressure's denominator but
@@ -38,6 +40,9 @@ def test_above_the_cap_only_the_capped_g0prime_is_the_slope(a):
 @pytest.mark.parametrize("a", [0.51, 0.55, 0.565])
 def test_frictional_prime_is_the_frictional_slope(a):
     assert PP.frictional_prime(a) == pytest.approx(_slope(PP.frictional, a), rel=1e-5)
+
+
+def test_no_frictional_pressure_below_alpha_min_friction():
     assert PP.frictional(0.45) == 0.0 and PP.frictional_prime(0.45) == 0.0
 
 
