@@ -60,9 +60,7 @@ class Measured:
 def measure(case: Case) -> Measured:
     run, origin, stale = run_of(case)
     status = "stale" if (stale and run.status == "complete") else run.status
-    if run.record is None and not (run.directory / "run.json").exists():
-        status = "missing"
-    out = Measured(case, status or "missing", origin)
+    out = Measured(case, status, origin)
     if status != "complete" or run.ts is None:
         return out
     ts = run.ts
@@ -127,8 +125,9 @@ def finding_1(measured, engine):
     if not all(m and m.ok for m in still):
         return "runs missing: " + ", ".join(f"{m.case.name} {_t(m)}" for m in still if m), None
     ratios = [m.last_stage_ratio for m in still]
-    text = "; ".join(f"{m.case.name}: last 9% in {x:.2g} x the pseudo-steady time, empty {_t(m)}"
-                     for m, x in zip(still, ratios))
+    text = "; ".join(f"{m.case.name}: last 9% in "
+                     + (f"{x:.2g} x the pseudo-steady time" if math.isfinite(x) else "(not reached)")
+                     + f", empty {_t(m)}" for m, x in zip(still, ratios))
     unreached = [m.case.name for m, x in zip(still, ratios) if not math.isfinite(x)]
     if unreached:    # a run that ends above 10% of its fill says nothing of the last stage
         return (text + f"; the last stage (10% to 1% of the fill) was not reached in "
