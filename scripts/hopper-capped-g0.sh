@@ -27,51 +27,46 @@ for old, new in swaps:
 open(path, "w").write(s)
 EOF
 bash "$ROOT/scripts/build-calibration-openfoam.sh" >/dev/null
-export PYTHONPATH="$COPY" POWDERBENCH_RESULTS="$WORK/results" POWDERBENCH_NO_ARCHIVE=1 \
-       POWDERBENCH_REPORTS="$WORK/reports"
-cd "$COPY"
-"$ROOT/.venv/bin/python" - "$WORK/results" "$ROOT" <<'EOF'
-import subprocess, sys
+# the engine's runs and the DEM's are read from the repo (results/ or the archive) by the
+# repo's own code; only the runs with the swap use the copy
+"$ROOT/.venv/bin/python" - "$COPY" "$WORK" <<'EOF'
+import math, os, subprocess, sys
 from pathlib import Path
 from powderbench.calibration import hoppers
-from powderbench.comparisons.collect import read_run, run_row
-from powderbench.runs.archive import pick
+from powderbench.comparisons.collect import run_row
+from powderbench.paths import RESULTS
 from powderbench.scenes import load_scene, scene_hash
 from powderbench.scenes.overrides import apply_overrides
 from powderbench.tradeoff import study_runs
 
-work, root = Path(sys.argv[1]), Path(sys.argv[2])
+copy, work = Path(sys.argv[1]), Path(sys.argv[2])
+env = {**os.environ, "PYTHONPATH": str(copy), "POWDERBENCH_RESULTS": str(work / "results"),
+       "POWDERBENCH_NO_ARCHIVE": "1", "POWDERBENCH_REPORTS": str(work / "reports")}
 
 
-def archived(scene_name, engine, sets):
-    """The repo's own run of these sets: results/ or the archive, the current one."""
+def rate(scene_name, engine, sets, root):
+    """A run's Eq 39 rate: under root, and the archive when root is results/."""
     scene = load_scene(scene_name)
     varied, variant = apply_overrides(scene, sets) if sets else (scene, None)
-    tail = [variant] if variant else []
-    choice = pick(root.joinpath("results", scene_name, engine, "standard", *tail),
-                  root.joinpath("benchmarks", scene_name, engine, "standard", *tail),
-                  scene_hash(varied))
-    return run_row(read_run(choice.directory, scene_name, engine, "standard", variant))["rate"], variant
+    run, _, _ = study_runs.run_at(scene_name, engine, variant, root, scene_hash(varied))
+    return run_row(run)["rate"] if run.status == "complete" else math.nan
 
 
 powder, openings = hoppers.load()
-runs = hoppers._runs(powder, openings)
-cases = [(s, v, sets) for s, e, c, v, sets in runs if c == "after"] + [("hall_in625", None, [])]
-rows = []
-for scene_name, value, sets in cases:
+cases = [(s, sets) for s, e, c, v, sets in hoppers._runs(powder, openings) if c == "after"]
+for scene_name, sets in cases + [("hall_in625", [])]:
     cmd = study_runs.run_command(scene_name, "continuum", sets)
-    if subprocess.run(cmd).returncode != 0:
+    if subprocess.run(cmd, env=env, cwd=copy).returncode != 0:
         sys.exit(f"hopper-capped-g0: {' '.join(cmd)} failed")
-    engine, variant = archived(scene_name, "continuum", sets)
-    tail = [variant] if variant else []
-    capped = run_row(read_run(work.joinpath(scene_name, "continuum", "standard", *tail),
-                              scene_name, "continuum", "standard", variant))["rate"]
-    dem_sets = next((d for s, e, c, v, d in runs if (s, v, c) == (scene_name, value, "dem")), [])
-    dem = archived(scene_name, "dem", dem_sets)[0]
-    rows.append((scene_name, value, dem, engine, capped))
-print("scene | opening field (m) | DEM | engine | / DEM | capped g0 | / DEM | capped / engine - 1")
-for name, value, dem, engine, capped in rows:
-    print(f"{name} | {value if value is not None else '-'} | {dem:.5g} | {engine:.5g} | {engine / dem:.2f} | "
+# hoppers.table's rows are in _runs' order: one per hopper and opening
+rows = [(s, r.opening_m, r.dem_kg_s, r.after_kg_s, rate(s, "continuum", sets, work / "results"))
+        for (s, sets), r in zip(cases, hoppers.table().itertuples())]
+rows.append(("hall_in625", math.nan, rate("hall_in625", "dem", [], RESULTS),
+             rate("hall_in625", "continuum", [], RESULTS),
+             rate("hall_in625", "continuum", [], work / "results")))
+print("scene | opening (m) | DEM | engine | / DEM | capped g0 | / DEM | capped / engine - 1")
+for name, opening, dem, engine, capped in rows:
+    print(f"{name} | {opening:.3g} | {dem:.5g} | {engine:.5g} | {engine / dem:.2f} | "
           f"{capped:.5g} | {capped / dem:.2f} | {100 * (capped / engine - 1):+.1f}%")
 print("(Eq 39 rates in kg/s, the slot's per m of depth; the Hall funnel's DEM is its standard "
       "level, reduced as dem/README.md says)")
