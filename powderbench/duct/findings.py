@@ -8,6 +8,9 @@ to empty (1% of the fill), the share left at the end, and the last stage: the ti
 take for that 0.09 m0 (1: no slower; a liquid's head-driven drain gives 2.1; a run that
 ends first is measured over the part it reached, when that is more than half of the
 stage). A
+drain that arrests (the DEM records an arch: nothing left the orifice for a while) above
+10% of the fill has no last stage (finding 1: not the paper's slow tail), and its powder
+is trapped: manipulation removes it if the precessed drain gets below 10% (finding 2). A
 finding is tested only where its runs are complete and current; otherwise its row says
 what is missing.
 """
@@ -63,7 +66,13 @@ class Measured:
     left_in_hopper_share: float = math.nan   # of the mass left at the end, the hopper's
     simulated_s: float = math.nan
     cpu_s: float = math.nan
+    arrested_s: float = math.nan             # the DEM's arrested flow (an arch): when it stopped
     ts: object = None
+
+    @property
+    def trapped(self) -> bool:
+        """The flow stopped (arrested) before the last stage: the rest is held, not draining."""
+        return math.isfinite(self.arrested_s) and self.left_share > 0.10
 
     @property
     def ok(self) -> bool:
@@ -96,6 +105,9 @@ def measure(case: Case) -> Measured:
         if moved_kg > 0:
             out.last_stage_ratio = (end - t10) / (moved_kg / before_kg_s)
     out.simulated_s, out.cpu_s, out.ts = float(run.record.simulated_s), float(run.record.cpu_s), ts
+    arrested = (run.record.extra or {}).get("arrested")
+    if arrested:
+        out.arrested_s = float(arrested["t_s"])
     return out
 
 
@@ -157,20 +169,26 @@ def finding_1(measured, engine):
     still = [r["vs"], r["ns"]]
     if not all(m and m.ok for m in still):
         return "runs missing: " + ", ".join(f"{m.case.name} {_t(m)}" for m in still if m), None
-    parts, unmeasured = [], []
+    parts, unmeasured, trapped = [], [], []
     for m in still:
         x, end = m.last_stage_ratio, m.last_stage_end_share
-        if not math.isfinite(x):
+        if m.trapped:
+            stage = f"the flow arrested at {m.arrested_s:.3g} s (an arch holds the rest)"
+            trapped.append(m.case.name)
+        elif not math.isfinite(x):
             stage = "(not reached)"
         else:
             span = "last 9%" if end <= 0.01 else f"10% -> {100 * end:.2g}% (the run ended first)"
             stage = f"{span} in {x:.2g} x the time at the flow before it"
-        if not math.isfinite(x) or end > LAST_STAGE_REACH:
+        if not m.trapped and (not math.isfinite(x) or end > LAST_STAGE_REACH):
             unmeasured.append(m.case.name)
         where = (f" ({100 * m.left_in_hopper_share:.0f}% of it in the hopper)"
                  if math.isfinite(m.left_in_hopper_share) else "")
         parts.append(f"{m.case.name}: {stage}, empty {_t(m)}{where}")
     text = "; ".join(parts)
+    if trapped:       # the drain stops short of any last stage: not the paper's slow tail
+        return (text + f"; in {' and '.join(trapped)} the powder is held by an arch above 10% of "
+                "the fill: no last stage to slow"), False
     if unmeasured:    # a run that ends above 5.5% of its fill says too little of the last stage
         return (text + f"; the last stage (10% to 1% of the fill) was not reached to "
                 f"{100 * LAST_STAGE_REACH:g}% in {' and '.join(unmeasured)}: not measured"), None
@@ -182,15 +200,25 @@ def finding_2(measured, engine):
     pairs = [(r["vp"], r["vs"]), (r["np"], r["ns"])]
     if not all(a and a.ok and b and b.ok for a, b in pairs):
         return "runs missing", None
-    parts, ok = [], []
+    parts, verdicts, early = [], [], []
     for precessed, still in pairs:
-        parts.append(f"{still.case.name} {_t(still)} -> precessed {_t(precessed)}")
-        ok.append(_better(precessed, still))
+        arrested = f" (arrested at {still.arrested_s:.3g} s)" if still.trapped else ""
+        parts.append(f"{still.case.name} {_t(still)}{arrested} -> precessed {_t(precessed)}")
+        if still.trapped:
+            # held by an arch: manipulation removes it if the precessed drain gets past 10%
+            verdicts.append(precessed.left_share <= 0.10)
+        elif still.left_share > 0.10:
+            # the trapped powder is the last stage's: a still run that never got there
+            early.append(still.case.name)
+        else:
+            verdicts.append(_better(precessed, still))
     text = "; ".join(parts)
-    early = [still.case.name for _, still in pairs if still.left_share > 0.10]
-    if early:    # the trapped powder is the last stage's: a still run that never got there
+    if False in verdicts:
+        return text + ("; the precessed drain of an arrested pair still ended above 10% of the "
+                       "fill" if any(s.trapped for _, s in pairs) else ""), False
+    if early:
         return text + f"; {' and '.join(early)} ended above 10% of the fill: not measured", None
-    return text, all(ok)
+    return text, all(verdicts)
 
 
 def finding_3(measured, engine):
@@ -288,15 +316,19 @@ def finding_6(measured, engine):
 
 def finding_7(measured, engine):
     runs = [m for m in measured if m.case.sweep.startswith("separation") and m.case.engine == engine]
-    if not runs or not all(m.ok for m in runs):
-        return f"{sum(m.ok for m in runs)} of {len(runs)} separations measured", None
-    gaps = {gap_m(m): m for m in runs}
+    done = [m for m in runs if m.ok]
+    # three gaps fit the no-flow law's two parameters with one to spare
+    if len(done) < 3:
+        return f"{len(done)} of {len(runs)} separations measured (3 needed)", None
+    gaps = {gap_m(m): m for m in done}
     widest = gaps[max(gaps)]
     if not math.isfinite(widest.rate_kg_s) or widest.rate_kg_s <= 0:
         return f"the widest gap ({1e3 * max(gaps):g} mm) does not flow", None
     # a complete run that drained under 1% of its fill has no rate: no flow
     flows = {g: (m.rate_kg_s if math.isfinite(m.rate_kg_s) else 0.0) for g, m in sorted(gaps.items())}
     text = ", ".join(f"{1e3 * g:g} mm {_rate(gaps[g])}" for g in flows)
+    if len(done) < len(runs):
+        text += f" ({len(runs) - len(done)} of {len(runs)} separations not measured)"
     none = [g for g, r in flows.items() if r < NO_FLOW * widest.rate_kg_s]
     if none:
         if any(flows[g] >= NO_FLOW * widest.rate_kg_s for g in flows if g < max(none)):

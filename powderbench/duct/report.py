@@ -166,12 +166,15 @@ def write_report(study: Study | None = None, root: Path = RESULTS, out: Path = R
         f"{100 * fnd.LAST_STAGE_REACH:g}%); a liquid's head-driven drain gives 2.1, and above "
         f"{fnd.SLOWED:g} the last stage is slowed (finding 1). A rate or time changes beyond "
         f"{100 * fnd.CHANGE:g}%; an emptied drain beats one that did not empty, and drains that did "
-        "not empty are ranked by what they left. A plateau is |d ln m / d ln f| + one sd < "
+        "not empty are ranked by what they left. A drain arrested above 10% of the fill (an arch, "
+        "recorded by the DEM) has no last stage (finding 1: no), and precession removes its powder "
+        "only if the precessed drain gets below 10% (finding 2). A plateau is |d ln m / d ln f| + one sd < "
         f"{fnd.PLATEAU_SLOPE:g} at the highest frequency (above it by more than one sd: no). No flow "
         f"is a rate under {100 * fnd.NO_FLOW:g}% of the widest gap's, or under 1% of the fill drained "
         "in the run; where every gap flows, g0 of W ~ (g - g0)^1.5 fitted to the rates decides, "
         "as the paper inferred its no-flow gap from the trend. A rate marked * drained under a fifth "
         "of the fill: Eq 39's window, not the maximum flow.",
+        fill_note(study, measured),
         "Cases: studies/duct.toml; runs: `powderbench duct-study --run` (reused, resumed, archived "
         "as each finishes).",
     ]
@@ -196,6 +199,30 @@ def write_report(study: Study | None = None, root: Path = RESULTS, out: Path = R
     print(cost)
     print(f"wrote {shown(html_path)}, {shown(md_path)}")
     return [html_path, md_path]
+
+
+def fill_note(study: Study, measured: list[fnd.Measured]) -> str:
+    """What the fill does to the findings (the issue's Eq 24 note): the packed duct's share
+    of it, and where the powder left at the end of the continuum's drains is."""
+    scene, _ = apply_overrides(load_scene(study.scene), list(study.base))
+    g, fill = scene.geometry, scene.fill
+    duct_kg = g.duct_gap_m ** 2 * g.duct_length_m() * fill.solids_fraction * scene.powder.solid_density_kg_m3
+    share = duct_kg / fill.mass_kg
+    hopper = [m.left_in_hopper_share for m in measured
+              if m.ok and m.case.engine == "continuum" and m.simulated_s > 1.5
+              and math.isfinite(m.left_in_hopper_share)]
+    where = (f"; at the end of the continuum's drains {100 * min(hopper):.0f}-{100 * max(hopper):.0f}% "
+             "of what is left is in the hopper, so the last stage measures what the hopper holds"
+             if hopper else "")
+    return (f"Fill: the paper's {1e3 * fill.mass_kg:g} g. A duct packed at the fill's solids "
+            f"fraction ({fill.solids_fraction:g}) holds {1e3 * duct_kg:.2g} g, {100 * share:.1f}% of "
+            f"it at the {1e3 * g.duct_gap_m:g} mm gap, inside the last stage's 9% (findings 1 and 2: "
+            f"Eq 24 reaches 1% only once the duct has drained too){where}. The maximum flow "
+            f"(findings 3, 4 and 7) is fitted over a fifth of the fill while the duct runs full, so "
+            f"it holds for any fill above five times the duct's ({1e3 * 5 * duct_kg:.2g} g); the time "
+            f"to empty (findings 5 and 6) grows with the fill. A fill under "
+            f"{1e3 * duct_kg / 0.09:.2g} g would put the packed duct's own powder above the last "
+            "stage's 9% and make that stage the duct's.")
 
 
 def study_cost(study, done) -> tuple[float, list]:

@@ -38,7 +38,7 @@ def test_every_case_is_a_valid_scene_and_shared_cases_are_one_run():
     assert len({(c.engine, c.sets) for c in cases}) < len(cases)
 
 
-def _write_run(case, t, mass_kg):
+def _write_run(case, t, mass_kg, arrested_s=None):
     scene, variant = case.scene_and_variant
     out = run_dir(scene.name, case.engine, "standard", variant)
     write_timeseries(out, pd.DataFrame({"t_s": t, "mass_in_domain_kg": mass_kg,
@@ -48,6 +48,8 @@ def _write_run(case, t, mass_kg):
                     engine_version="test", level="standard",
                     code_hash=engines.get(case.engine).code_hash(), variant=variant,
                     status="complete", simulated_s=float(t[-1]), cpu_s=1.0)
+    # as the DEM records an arch (dem/runner: no particle left the orifice for a while)
+    rec.extra["arrested"] = {"t_s": arrested_s, "passed": 1, "still_for_chunks": 2} if arrested_s else None
     rec.write(out)
 
 
@@ -112,6 +114,52 @@ def test_drains_that_end_above_10_percent_leave_the_last_stage_unmeasured(tmp_pa
     assert reproduced is None and "not measured" in text
     text, reproduced = findings.finding_2(measured, "continuum")
     assert reproduced is None and "not measured" in text, text
+
+
+def test_an_arch_that_holds_the_powder_is_no_slow_last_stage_and_precession_must_clear_it(tmp_path):
+    """The DEM's unvibrated, still drain arrests at 40% of the fill (an arch); its precessed
+    twin arrests too at 35%: the drain stops before any last stage (finding 1: no), and
+    precession does not get past 10% of the fill (finding 2: no). The vibrated pair, which
+    never arrests, decides nothing."""
+    plan = study.load_study()
+    m0 = 2e-3
+    cases = study.cases(plan, sweeps=[1], engines=["dem"])
+    with results_under(tmp_path):
+        for case in cases:
+            unvibrated = case.name.startswith("not vibrated")
+            left = (0.35 if "precessed" in case.name else 0.40) if unvibrated else 0.39
+            t = np.linspace(0.0, 3.0, 300)
+            m = np.maximum(m0 * (1 - (1 - left) * t / 2.0), left * m0)
+            _write_run(case, t, m, arrested_s=3.0 if unvibrated else None)
+        measured = [findings.measure(c) for c in cases]
+    text, reproduced = findings.finding_1(measured, "dem")
+    assert reproduced is False and "arrested at 3 s" in text and "no last stage" in text, text
+    text, reproduced = findings.finding_2(measured, "dem")
+    assert reproduced is False and "still ended above 10%" in text, text
+    # precession that gets the arrested drain below 10% of the fill removes it
+    with results_under(tmp_path):
+        np_case = next(c for c in cases if c.name == "not vibrated, precessed")
+        t = np.linspace(0.0, 3.0, 300)
+        _write_run(np_case, t, m0 * np.maximum(1 - t / 2.5, 0.05))
+        measured = [findings.measure(c) for c in cases]
+    text, reproduced = findings.finding_2(measured, "dem")
+    assert reproduced is None and "not measured" in text, text   # the vibrated pair undecided
+
+
+def test_the_no_flow_gap_is_fitted_from_three_measured_gaps(tmp_path):
+    """The two narrowest separations (the dearest runs) not run: 2, 1.5 and 1 mm with
+    W = A (g - 0.3 mm)^1.5 still give g0 = 0.3 mm, and the row says two are missing."""
+    plan = study.load_study()
+    gaps = study.cases(plan, sweeps=[4], engines=["continuum"])
+    with results_under(tmp_path):
+        for case in gaps:
+            gap_mm = 1e3 * case.scene_and_variant[0].geometry.duct_gap_m
+            if gap_mm >= 1.0:
+                t = np.linspace(0.0, 1.0, 200)
+                _write_run(case, t, 2e-3 - 1e-3 * (gap_mm - 0.3) ** 1.5 * t * 0.5)
+        measured = [findings.measure(c) for c in gaps]
+    text, reproduced = findings.finding_7(measured, "continuum")
+    assert reproduced is True and "g0 = 0.3 +-" in text and "2 of 5 separations not measured" in text, text
 
 
 def test_the_cost_counts_a_shared_run_once(tmp_path):
