@@ -63,6 +63,9 @@ class Measured:
     left_share: float = math.nan
     last_stage_ratio: float = math.nan
     last_stage_end_share: float = math.nan   # 0.01, or the share left where the run ended first
+    # a run that ended first: the time it spent in the stage over what the whole 9% would take
+    # at the flow before it, a lower bound of the ratio the whole stage will have
+    last_stage_bound: float = math.nan
     left_in_hopper_share: float = math.nan   # of the mass left at the end, the hopper's
     simulated_s: float = math.nan
     cpu_s: float = math.nan
@@ -104,6 +107,8 @@ def measure(case: Case) -> Measured:
         moved_kg = (0.10 - out.last_stage_end_share) * out.m0_kg
         if moved_kg > 0:
             out.last_stage_ratio = (end - t10) / (moved_kg / before_kg_s)
+        if not emptied:
+            out.last_stage_bound = (end - t10) / (0.09 * out.m0_kg / before_kg_s)
     out.simulated_s, out.cpu_s, out.ts = float(run.record.simulated_s), float(run.record.cpu_s), ts
     arrested = (run.record.extra or {}).get("arrested")
     if arrested:
@@ -189,10 +194,18 @@ def finding_1(measured, engine):
     if trapped:       # the drain stops short of any last stage: not the paper's slow tail
         return (text + f"; in {' and '.join(trapped)} the powder is held by an arch above 10% of "
                 "the fill: no last stage to slow"), False
+    fast = [m.case.name for m in still if m.case.name not in unmeasured and m.last_stage_ratio <= SLOWED]
+    if fast:          # the paper's tail is slow in every still drain: one that is not decides
+        return (text + f"; the last stage of {' and '.join(fast)} is no slower than "
+                f"{SLOWED:g} x the flow before it"), False
+    # a run cut short is slowed for certain once the time it already spent exceeds the bound
+    slowed_short = [m.case.name for m in still if m.case.name in unmeasured
+                    and math.isfinite(m.last_stage_bound) and m.last_stage_bound > SLOWED]
+    unmeasured = [n for n in unmeasured if n not in slowed_short]
     if unmeasured:    # a run that ends above 5.5% of its fill says too little of the last stage
         return (text + f"; the last stage (10% to 1% of the fill) was not reached to "
                 f"{100 * LAST_STAGE_REACH:g}% in {' and '.join(unmeasured)}: not measured"), None
-    return text, all(m.last_stage_ratio > SLOWED for m in still)
+    return text, all(m.case.name in slowed_short or m.last_stage_ratio > SLOWED for m in still)
 
 
 def finding_2(measured, engine):

@@ -162,6 +162,40 @@ def test_the_no_flow_gap_is_fitted_from_three_measured_gaps(tmp_path):
     assert reproduced is True and "g0 = 0.3 +-" in text and "2 of 5 separations not measured" in text, text
 
 
+def test_one_still_drain_with_a_quick_tail_decides_finding_1_and_a_long_cut_tail_is_slowed(tmp_path):
+    """Finding 1 needs every still drain slowed. A liquid's drain (2.1) in one decides it
+    whatever the other, cut short at 8%, would show. A drain cut short at 8% after a tail
+    at a tenth of its flow has spent 0.02 m0 / (W/10) = 0.2 m0/W in the stage, 2.2 times the
+    0.09 m0/W the whole 9% would take at W: not yet above 3, undecided; at a twentieth,
+    4.4: slowed for certain."""
+    plan = study.load_study()
+    cases = study.cases(plan, sweeps=[1], engines=["continuum"])
+    m0, rate, T = 2e-3, 1e-3, 3.0
+    t = np.linspace(0.0, T, 6001)
+
+    def cut(tail_share):    # constant rate W to 10%, then W x tail_share down to 8%
+        t10 = 0.9 * m0 / rate
+        t_end = t10 + 0.02 * m0 / (rate * tail_share)
+        tt = np.linspace(0.0, t_end, 4000)
+        return tt, np.where(tt <= t10, m0 - rate * tt, 0.1 * m0 - rate * tail_share * (tt - t10))
+
+    def verdict(vs, ns):
+        with results_under(tmp_path):
+            for case in cases:
+                if case.name == "vibrated, still":
+                    _write_run(case, *vs)
+                elif case.name == "not vibrated, still":
+                    _write_run(case, *ns)
+            return findings.finding_1([findings.measure(c) for c in cases], "continuum")
+
+    text, reproduced = verdict((t, m0 * (1 - t / T) ** 2 + 1e-9), cut(0.1))
+    assert reproduced is False and "no slower than 3 x" in text, text
+    text, reproduced = verdict(cut(0.1), cut(0.05))
+    assert reproduced is None and "5.5% in vibrated, still: not measured" in text, text
+    text, reproduced = verdict(cut(0.05), cut(0.05))
+    assert reproduced is True, text
+
+
 def test_the_cost_counts_a_shared_run_once(tmp_path):
     from powderbench.duct.report import study_cost
     plan = study.load_study()
