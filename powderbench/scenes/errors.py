@@ -186,6 +186,12 @@ def problems_from_validation(err: ValidationError, root: type[BaseModel]) -> lis
             if moved:
                 at = field.rsplit(".", 1)[0] + "." if "." in field else ""
                 hint = "; it belongs in a table: write it as " + " or ".join(at + m for m in moved)
+            # a quantity's key without its unit suffix (duration for duration_s)
+            unitless = [k for k in valid if k.startswith(f"{loc[-1]}_") and parent is not None
+                        and unit_of(parent.model_fields[k])]
+            if unitless:
+                k = unitless[0]
+                hint = f"; the key has no unit: write '{k}' (unit {unit_of(parent.model_fields[k])})"
             if str(loc[-1]) in WITHDRAWN_KEYS:
                 hint = "; " + WITHDRAWN_KEYS[str(loc[-1])]
             problems.append(Problem(field, value, f"unknown key{hint} (valid keys: {', '.join(valid)})"))

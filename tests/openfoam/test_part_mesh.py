@@ -1,0 +1,25 @@
+"""The example parts' cavities meshed by OpenFOAM's own tools (powderbench/part/mesh.py:
+surfaceCheck, blockMesh, snappyHexMesh, checkMesh). Their channels lie on the background's
+grid, so the mesh is the cavity exactly: checkMesh passes, the cells fill the STL's
+volume (to 1e-6, its float32 coordinates), and the outlet patch is the opening's area in
+cell faces."""
+import pytest
+
+from powderbench.paths import REPO
+from powderbench.part.levels import PART_LEVELS_M
+from powderbench.part.mesh import mesh_part
+from powderbench.part.surface import load_part
+
+
+@pytest.mark.parametrize("name,level,outlet_faces", [("u_bend", "smoke", 9), ("lattice", "standard", 16)])
+def test_the_example_cavities_mesh_exactly(tmp_path, name, level, outlet_faces):
+    # u_bend: a 1.5 mm square opening in 0.5 mm cells, 3 x 3; lattice: 1 mm in 0.25 mm, 4 x 4
+    part = load_part(REPO / "parts" / f"{name}.stl", "mm")
+    cell = PART_LEVELS_M[level]
+    quality = mesh_part(tmp_path, part, cell)
+    assert quality.ok and quality.failed_checks == 0, (tmp_path / "log.checkMesh").read_text()[-2000:]
+    assert quality.cells == pytest.approx(part.volume_m3() / cell ** 3, rel=1e-6)
+    assert quality.patches == {"walls": quality.patches["walls"], "outlet": outlet_faces}
+    log = (tmp_path / "log.checkMesh").read_text()
+    total = float(log.split("Total volume = ")[1].split(".  ")[0])
+    assert total == pytest.approx(part.volume_m3(), rel=1e-6)

@@ -1,0 +1,98 @@
+"""A part's inputs are refused before any compute (powderbench/part/surface.py, program.py):
+each bad input below, and the example parts pass every check. The examples are the
+script's output (scripts/make-example-parts.py), byte for byte."""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from powderbench.paths import REPO
+from powderbench.part.levels import PART_LEVELS_M
+from powderbench.part.program import parse_program
+from powderbench.part.surface import PartRefusal, check_thickness, load_part, read_solids, thickness_m
+from powderbench.part.voxels import boundary_triangles, write_ascii_stl
+from powderbench.scenes import SceneError
+
+PARTS = REPO / "parts"
+
+
+def test_the_committed_example_parts_are_the_scripts_output(tmp_path):
+    subprocess.run([sys.executable, str(REPO / "scripts" / "make-example-parts.py"), str(tmp_path)],
+                   check=True, capture_output=True)
+    for name in ("u_bend", "lattice"):
+        assert (tmp_path / f"{name}.stl").read_bytes() == (PARTS / f"{name}.stl").read_bytes()
+
+
+@pytest.mark.parametrize("name,channel_mm,volume_mm3", [("u_bend", 1.5, 15 * 1.5 ** 3),
+                                                        ("lattice", 1.0, 26.0)])
+def test_the_example_parts_pass_every_check(name, channel_mm, volume_mm3):
+    # the U: 15 cubes of 1.5 mm; the lattice: 26 cubes of 1 mm (three columns of 6, the
+    # bottom and top rows' 2 + 2 between them, the stub and the 3-cube dead end)
+    part = load_part(PARTS / f"{name}.stl", "mm")
+    assert part.outlet == "outlet" and set(part.solids) == {"walls", "outlet"}
+    assert part.volume_m3() == pytest.approx(volume_mm3 * 1e-9, rel=1e-6)
+    thin, _, inside = thickness_m(part)
+    assert thin == pytest.approx(channel_mm * 1e-3, rel=1e-6)
+    lo, hi = part.bounds_m()
+    assert np.all(inside > lo) and np.all(inside < hi)
+
+
+def _cube(lo_mm, size_mm):
+    occ = np.ones((1, 1, 1), bool)
+    return boundary_triangles(occ, size_mm, origin_m=lo_mm)["walls"]
+
+
+def test_a_surface_that_is_not_closed_is_refused(tmp_path):
+    solids = read_solids(PARTS / "u_bend.stl")
+    solids["walls"] = solids["walls"][1:]           # one triangle missing: a hole
+    path = write_ascii_stl(tmp_path / "holed.stl", solids)
+    with pytest.raises(PartRefusal, match=r"holed.stl: the surface is not closed: 3 edge\(s\) "
+                                          r"belong to one triangle only .* mm\); allowed a closed"):
+        load_part(path, "mm")
+
+
+def test_a_part_without_its_outlet_is_refused(tmp_path):
+    path = write_ascii_stl(tmp_path / "shut.stl", {"walls": _cube((0, 0, 0), 2.0)})
+    with pytest.raises(PartRefusal, match=r"--outlet = 'outlet': no solid of that name in shut.stl "
+                                          r"\(its solids: walls\)"):
+        load_part(path, "mm")
+
+
+def test_an_outlet_that_does_not_touch_the_cavity_is_refused(tmp_path):
+    path = write_ascii_stl(tmp_path / "apart.stl", {"walls": _cube((0, 0, 0), 2.0),
+                                                     "outlet": _cube((5, 5, 5), 1.0)})
+    with pytest.raises(PartRefusal, match=r"--outlet = 'outlet': it does not touch the cavity"):
+        load_part(path, "mm")
+
+
+def test_an_outlet_box_that_meets_no_face_is_refused():
+    with pytest.raises(PartRefusal, match=r"--outlet box .* no face of the cavity lies inside it"):
+        load_part(PARTS / "u_bend.stl", "mm", outlet=((20, 20, 20), (21, 21, 21)))
+
+
+def test_units_that_make_the_part_implausible_say_what_size_it_would_be():
+    with pytest.raises(PartRefusal, match=r"--units = m: the part would be 9 m across, outside "
+                                          r"0.001-1 m for an AM part \(with --units mm it would be 0.009 m\)"):
+        load_part(PARTS / "u_bend.stl", "m")
+
+
+def test_a_cavity_thinner_than_three_cells_names_the_level_that_resolves_it():
+    part = load_part(PARTS / "lattice.stl", "mm")
+    with pytest.raises(PartRefusal, match=r"--level = smoke: the cavity is 1 mm thin at .* 2 cells "
+                                          r"of 0.5 mm; allowed at least 3 cells across: level "
+                                          r"'standard' \(0.25 mm cells\) resolves it"):
+        check_thickness(part, "smoke", PART_LEVELS_M["smoke"], PART_LEVELS_M)
+    assert check_thickness(part, "standard", PART_LEVELS_M["standard"], PART_LEVELS_M) == \
+        pytest.approx(1e-3, rel=1e-6)
+
+
+def test_a_program_step_with_a_missing_unit_is_refused():
+    with pytest.raises(SceneError, match=r"step.0.duration = 0.5: unknown key; the key has no unit: "
+                                         r"write 'duration_s' \(unit s\)"):
+        parse_program({"name": "x", "step": [{"duration": 0.5, "gravity_direction": [0, -1, 0]}]})
+    with pytest.raises(SceneError, match=r"step.0.vibration.amplitude = 0.0001: unknown key; the key "
+                                         r"has no unit: write 'amplitude_m' \(unit m\)"):
+        parse_program({"name": "x", "step": [{"duration_s": 1, "gravity_direction": [0, -1, 0],
+                                              "vibration": {"walls": ["walls"], "frequency_Hz": 20,
+                                                            "amplitude": 1e-4}}]})
