@@ -484,6 +484,28 @@ def cmd_duct_study(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def cmd_part_mesh(args: argparse.Namespace) -> int:
+    """A part's cavity checked and meshed (powderbench/part/): refusals before compute."""
+    from .part.check import check_and_mesh
+    from .part.surface import PartRefusal
+    try:
+        r = check_and_mesh(args.part, args.units, args.outlet, args.level)
+    except PartRefusal as err:
+        _complain(f"REFUSED {err}")
+        return 2
+    except RuntimeError as err:
+        _complain(f"ERROR {err}")
+        return 1
+    m = r["mesh"]
+    print(f"{args.part}: {1e9 * r['volume_m3']:.4g} mm3, thinnest {1e3 * r['thinnest_m']:.3g} mm "
+          f"({r['cells_across_thinnest']:.3g} cells of {1e3 * r['cell_size_m']:g} mm); mesh "
+          f"{'OK' if m['ok'] else 'FAILED ' + str(m['failed_checks']) + ' checks'}: {m['cells']} cells, "
+          f"non-orthogonality {m['max_non_orthogonality_deg']:.3g} deg, skewness "
+          f"{m['max_skewness']:.3g}, patches " + ", ".join(f"{k} {v}" for k, v in m["patches"].items()))
+    print(f"wrote {r['directory']} (mesh.json; open case.foam in ParaView)")
+    return 0 if m["ok"] else 1
+
+
 def cmd_view(args: argparse.Namespace) -> int:
     """The ParaView command that opens a run (both engines' runs of a scene side by side
     when --engine is not given)."""
@@ -793,6 +815,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--engine", action="append", default=[], choices=list(engines.models()),
                    help="only this engine (repeatable)")
     p.set_defaults(func=cmd_duct_study)
+    p = sub.add_parser("part-mesh", help="check an AM part's cavity STL and mesh it with "
+                                          "snappyHexMesh: results/part-<name>/mesh/<level>/")
+    p.add_argument("part", help="the STL of the cavity's surface (ASCII solids by name, or binary)")
+    p.add_argument("--units", choices=["mm", "m"], default="mm", help="the STL's length unit")
+    p.add_argument("--outlet", default="outlet",
+                   help="the drain opening: a solid's name, or a box x0,y0,z0,x1,y1,z1 in --units")
+    p.add_argument("--level", default="smoke", help="cell size: smoke 0.5 mm, standard 0.25 mm, "
+                                                      "fine 0.125 mm")
+    p.set_defaults(func=cmd_part_mesh)
     p = sub.add_parser("view", help="print the ParaView command that opens a run's fields "
                                      "(continuum case.foam, DEM particle frames and walls)")
     p.add_argument("scene")

@@ -144,10 +144,10 @@ def _outlet_from_box(part: PartSurface, box: tuple, units: str) -> PartSurface:
     everything = np.concatenate(list(solids.values()))
     inside = np.all((everything.mean(axis=1) >= lo) & (everything.mean(axis=1) <= hi), axis=1)
     if not inside.any():
+        lo_b, hi_b = (", ".join(f"{v / UNITS_M[units]:.6g}" for v in b) for b in part.bounds_m())
         raise PartRefusal(f"--outlet box {box} ({units}): no face of the cavity lies inside it; "
                           f"allowed a box around the drain opening, within the part's bounds "
-                          f"{tuple(np.round(part.bounds_m()[0] / UNITS_M[units], 6))} to "
-                          f"{tuple(np.round(part.bounds_m()[1] / UNITS_M[units], 6))}")
+                          f"({lo_b}) to ({hi_b}) {units}")
     return PartSurface(part.name, {"walls": everything[~inside], "outlet": everything[inside]}, "outlet")
 
 
@@ -208,8 +208,11 @@ def check_thickness(part: PartSurface, level: str, cell_m: float, levels: dict[s
     """The thinnest thickness, refused when the level's cells put fewer than
     MIN_CELLS_ACROSS across it (naming the coarsest level that would resolve it)."""
     thin, where, _ = thickness_m(part)
-    if thin < MIN_CELLS_ACROSS * cell_m:
-        fine = [n for n, c in sorted(levels.items(), key=lambda kv: -kv[1]) if thin >= MIN_CELLS_ACROSS * c]
+    # an STL's float32 coordinates put a 1.5 mm channel at 1.4999998 mm: not a thinner one
+    slack = 1 - 1e-6
+    if thin < MIN_CELLS_ACROSS * cell_m * slack:
+        fine = [n for n, c in sorted(levels.items(), key=lambda kv: -kv[1])
+                if thin >= MIN_CELLS_ACROSS * c * slack]
         hint = (f"level '{fine[0]}' ({1e3 * levels[fine[0]]:g} mm cells) resolves it" if fine else
                 f"no level does: the finest has {1e3 * min(levels.values()):g} mm cells")
         raise PartRefusal(

@@ -23,3 +23,20 @@ def test_the_example_cavities_mesh_exactly(tmp_path, name, level, outlet_faces):
     log = (tmp_path / "log.checkMesh").read_text()
     total = float(log.split("Total volume = ")[1].split(".  ")[0])
     assert total == pytest.approx(part.volume_m3(), rel=1e-6)
+
+
+def test_part_mesh_writes_the_mesh_and_its_quality(tmp_path):
+    import json
+    import os
+    import subprocess
+    import sys
+    proc = subprocess.run([sys.executable, "-m", "powderbench.cli", "part-mesh", "parts/u_bend.stl",
+                           "--outlet", "6,8.9,0,7.5,9.1,1.5"], cwd=REPO, capture_output=True, text=True,
+                          env={**os.environ, "POWDERBENCH_RESULTS": str(tmp_path)})
+    assert proc.returncode == 0, proc.stderr
+    out = tmp_path / "part-u_bend" / "mesh" / "smoke"
+    record = json.loads((out / "mesh.json").read_text())
+    # the outlet given as a box around the right leg's top: the same 3 x 3 faces
+    assert record["mesh"]["ok"] and record["mesh"]["patches"]["outlet"] == 9
+    assert record["cells_across_thinnest"] == pytest.approx(3, rel=1e-6)
+    assert (out / "constant" / "polyMesh" / "owner").exists() and (out / "case.foam").exists()

@@ -85,6 +85,22 @@ def test_a_cavity_thinner_than_three_cells_names_the_level_that_resolves_it():
         check_thickness(part, "smoke", PART_LEVELS_M["smoke"], PART_LEVELS_M)
     assert check_thickness(part, "standard", PART_LEVELS_M["standard"], PART_LEVELS_M) == \
         pytest.approx(1e-3, rel=1e-6)
+    # exactly three cells across passes, though float32 makes the 1.5 mm 1.4999998 mm
+    u_bend = load_part(PARTS / "u_bend.stl", "mm")
+    assert check_thickness(u_bend, "smoke", PART_LEVELS_M["smoke"], PART_LEVELS_M) < 1.5e-3
+
+
+def test_part_mesh_refuses_before_any_utility_runs(tmp_path):
+    """The command line's refusals (exit 2, REFUSED on stderr) leave no mesh directory."""
+    env = {"POWDERBENCH_RESULTS": str(tmp_path)}
+    import os
+    for args, message in ((["parts/lattice.stl"], "--level = smoke: the cavity is 1 mm thin"),
+                          (["parts/u_bend.stl", "--units", "m"], "--units = m: the part would be 9 m"),
+                          (["parts/u_bend.stl", "--outlet", "inlet"], "--outlet = 'inlet': no solid")):
+        proc = subprocess.run([sys.executable, "-m", "powderbench.cli", "part-mesh", *args], cwd=REPO,
+                              capture_output=True, text=True, env={**os.environ, **env})
+        assert proc.returncode == 2 and f"REFUSED {message}" in proc.stderr, proc.stderr
+    assert not any(tmp_path.iterdir())
 
 
 def test_a_program_step_with_a_missing_unit_is_refused():
