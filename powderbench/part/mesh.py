@@ -3,8 +3,11 @@ blockMesh for a background of the level's cell size, snappyHexMesh (castellated 
 snapped, no layers) kept to the cavity by a point inside it, checkMesh on the result.
 
 The background's cell faces start at the part's lowest corner, so a part whose walls lie
-on that grid (the example channels, made of cubes) is cut exactly. Each STL solid
-becomes a patch of its name: the outlet a `patch`, the others `wall`.
+on that grid (the example channels, made of cubes) is cut exactly by the castellated mesh
+alone; snapping it would only move its points (the U-bend: non-orthogonality 15 deg
+snapped, 0 castellated). So the castellated mesh is kept when its cells fill the STL's
+volume (to EXACT_VOLUME), and snapped otherwise. Each STL solid becomes a patch of its
+name: the outlet a `patch`, the others `wall`.
 """
 from __future__ import annotations
 
@@ -22,6 +25,8 @@ from .voxels import write_ascii_stl
 
 #: background cells beyond the part on each side
 MARGIN_CELLS = 2
+#: a castellated mesh whose volume is the STL's to this is the cavity: it is not snapped
+EXACT_VOLUME = 1e-6
 #: snappyHexMesh's mesh-quality limits: OpenFOAM's caseDicts/meshQualityDict defaults
 MESH_QUALITY = {
     "maxNonOrtho": 65, "maxBoundarySkewness": 20, "maxInternalSkewness": 4, "maxConcave": 80,
@@ -41,6 +46,8 @@ class MeshQuality:
     max_skewness: float
     failed_checks: int
     patches: dict = field(default_factory=dict)     # name -> faces
+    volume_m3: float = math.nan
+    snapped: bool = False                           # False: the castellated mesh is exact
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -80,12 +87,12 @@ def inside_point(part: PartSurface, cell_m: float) -> list[float]:
     return [float(v) for v in lo + nudged * cell_m]
 
 
-def snappy_dict(part: PartSurface, cell_m: float) -> dict:
+def snappy_dict(part: PartSurface, cell_m: float, snap: bool = True) -> dict:
     regions = {name: {"name": name} for name in part.solids if len(part.solids[name])}
     patch_info = {name: {"level": [0, 0], "patchInfo": {"type": "patch" if name == part.outlet else "wall"}}
                   for name in regions}
     return {
-        "castellatedMesh": True, "snap": True, "addLayers": False,
+        "castellatedMesh": True, "snap": snap, "addLayers": False,
         "geometry": {"part.stl": {"type": "triSurfaceMesh", "name": "part", "regions": regions}},
         "castellatedMeshControls": {
             "maxLocalCells": 2_000_000, "maxGlobalCells": 4_000_000, "minRefinementCells": 0,
@@ -128,6 +135,7 @@ _CELLS = re.compile(r"^\s*cells:\s+(\d+)", re.M)
 _NON_ORTHO = re.compile(r"Mesh non-orthogonality Max:\s+([\d.eE+-]+)")
 _SKEW = re.compile(r"Max skewness = ([\d.eE+-]+)")
 _FAILED = re.compile(r"Failed (\d+) mesh checks")
+_VOLUME = re.compile(r"Total volume = ([\d.eE+-]+)\.\s")
 _PATCH = re.compile(r"^\s+(\S+)\s+(\d+)\s+\d+\s+(?:ok|\S+)", re.M)
 
 
@@ -136,11 +144,13 @@ def parse_check_mesh(log: str, patch_names: list[str]) -> MeshQuality:
     ortho = _NON_ORTHO.search(log)
     skew = _SKEW.search(log)
     failed = _FAILED.search(log)
+    volume = _VOLUME.search(log)
     patches = {m.group(1): int(m.group(2)) for m in _PATCH.finditer(log) if m.group(1) in patch_names}
     return MeshQuality(ok="Mesh OK." in log, cells=int(cells.group(1)) if cells else 0,
                        max_non_orthogonality_deg=float(ortho.group(1)) if ortho else math.nan,
                        max_skewness=float(skew.group(1)) if skew else math.nan,
-                       failed_checks=int(failed.group(1)) if failed else 0, patches=patches)
+                       failed_checks=int(failed.group(1)) if failed else 0, patches=patches,
+                       volume_m3=float(volume.group(1)) if volume else math.nan)
 
 
 def mesh_part(case: Path, part: PartSurface, cell_m: float) -> MeshQuality:
@@ -148,7 +158,14 @@ def mesh_part(case: Path, part: PartSurface, cell_m: float) -> MeshQuality:
     Raises RuntimeError with the utility's own message if one fails."""
     write_mesh_case(case, part, cell_m)
     run_utility(["surfaceCheck", "constant/triSurface/part.stl"], case, "surfaceCheck")
-    run_utility(["blockMesh"], case, "blockMesh")
-    run_utility(["snappyHexMesh", "-overwrite"], case, "snappyHexMesh", timeout_s=1800)
-    log = run_utility(["checkMesh"], case, "checkMesh")
-    return parse_check_mesh(log, [n for n, t in part.solids.items() if len(t)])
+    names = [n for n, t in part.solids.items() if len(t)]
+    quality = None
+    for snap in (False, True):
+        _write(case / "system" / "snappyHexMeshDict", snappy_dict(part, cell_m, snap))
+        run_utility(["blockMesh"], case, "blockMesh")
+        run_utility(["snappyHexMesh", "-overwrite"], case, "snappyHexMesh", timeout_s=1800)
+        quality = parse_check_mesh(run_utility(["checkMesh"], case, "checkMesh"), names)
+        quality.snapped = snap
+        if abs(quality.volume_m3 / part.volume_m3() - 1) <= EXACT_VOLUME:
+            break
+    return quality
