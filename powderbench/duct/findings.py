@@ -32,13 +32,14 @@ CHANGE = 0.05
 #: (30% to 10% of the fill) would: a Torricelli drain (rate ~ sqrt(m), a liquid's) gives 2.1,
 #: a constant-rate (Beverloo) drain 1, so above 3 the tail is slower than the head explains
 SLOWED = 3.0
-#: a drain that ends before 1% measures its last stage over what it reached: enough when it
-#: got below this share of the fill (more than half of the stage's 9%)
-LAST_STAGE_REACH = 0.055
+#: a drain cut short extrapolates its last stage at the rate of this last share of its time in it
+FINAL_WINDOW = 0.1
 #: d ln m / d ln f below this at the highest frequency: the flow has plateaued (Eq 41)
 PLATEAU_SLOPE = 0.1
 #: a rate below this share of the widest separation's is "nothing flows"
 NO_FLOW = 0.01
+#: the no-flow law's two parameters decide only with two degrees of freedom left
+MIN_FIT_GAPS = 4
 
 PAPER = {
     1: "corners of the hopper trap powder and slow the last stage",
@@ -63,8 +64,8 @@ class Measured:
     left_share: float = math.nan
     last_stage_ratio: float = math.nan
     last_stage_end_share: float = math.nan   # 0.01, or the share left where the run ended first
-    # a run that ended first: the time it spent in the stage over what the whole 9% would take
-    # at the flow before it, a lower bound of the ratio the whole stage will have
+    # a run that ended first: a lower bound of the ratio its whole last stage will have
+    # (_last_stage_bound)
     last_stage_bound: float = math.nan
     left_in_hopper_share: float = math.nan   # of the mass left at the end, the hopper's
     simulated_s: float = math.nan
@@ -107,13 +108,32 @@ def measure(case: Case) -> Measured:
         moved_kg = (0.10 - out.last_stage_end_share) * out.m0_kg
         if moved_kg > 0:
             out.last_stage_ratio = (end - t10) / (moved_kg / before_kg_s)
-        if not emptied:
-            out.last_stage_bound = (end - t10) / (0.09 * out.m0_kg / before_kg_s)
     out.simulated_s, out.cpu_s, out.ts = float(run.record.simulated_s), float(run.record.cpu_s), ts
     arrested = (run.record.extra or {}).get("arrested")
     if arrested:
         out.arrested_s = float(arrested["t_s"])
+    if math.isfinite(t10) and t10 > t30 and not math.isfinite(out.time_to_empty_s):
+        out.last_stage_bound = _last_stage_bound(ts, col, out, t10, before_kg_s)
     return out
+
+
+def _last_stage_bound(ts, col: str, out: Measured, t10: float, before_kg_s: float) -> float:
+    """A lower bound of a cut-short drain's whole last-stage ratio: the time it spent in the
+    stage plus what is left to 1% at its final rate (the flow over the last FINAL_WINDOW of
+    that time), over what the whole 9% would take at the flow before it. A bound as long as
+    the flow does not speed up again (a drain's rate falls with its head); an arrested drain
+    (an arch) has no final rate: infinite."""
+    t, m = ts.t_s.to_numpy(), ts[col].to_numpy()
+    end = float(t[-1])
+    whole_stage_s = 0.09 * out.m0_kg / before_kg_s
+    if math.isfinite(out.arrested_s):
+        return math.inf
+    window = FINAL_WINDOW * (end - t10)
+    final_kg_s = (float(np.interp(end - window, t, m)) - float(m[-1])) / window if window > 0 else 0.0
+    left_kg = (out.left_share - 0.01) * out.m0_kg
+    if final_kg_s <= 0:
+        return math.inf
+    return (end - t10 + left_kg / final_kg_s) / whole_stage_s
 
 
 def measure_all(study: Study) -> list[Measured]:
@@ -170,23 +190,33 @@ def _vibration_manipulation(measured, engine):
 
 
 def finding_1(measured, engine):
+    """Every still drain's last stage slowed (the paper's corners). An emptied drain decides
+    by its ratio; one cut short only by its lower bound (above SLOWED: slowed), never "not
+    slowed", since its tail may yet slow; one arrested above 10% has no last stage."""
     r = _vibration_manipulation(measured, engine)
     still = [r["vs"], r["ns"]]
     if not all(m and m.ok for m in still):
         return "runs missing: " + ", ".join(f"{m.case.name} {_t(m)}" for m in still if m), None
-    parts, unmeasured, trapped = [], [], []
+    parts, undecided, trapped, fast = [], [], [], []
     for m in still:
         x, end = m.last_stage_ratio, m.last_stage_end_share
+        emptied = math.isfinite(m.time_to_empty_s)
         if m.trapped:
             stage = f"the flow arrested at {m.arrested_s:.3g} s (an arch holds the rest)"
             trapped.append(m.case.name)
         elif not math.isfinite(x):
             stage = "(not reached)"
+            undecided.append(m.case.name)
+        elif emptied:
+            stage = f"last 9% in {x:.2g} x the time at the flow before it"
+            if x <= SLOWED:
+                fast.append(m.case.name)
         else:
-            span = "last 9%" if end <= 0.01 else f"10% -> {100 * end:.2g}% (the run ended first)"
-            stage = f"{span} in {x:.2g} x the time at the flow before it"
-        if not m.trapped and (not math.isfinite(x) or end > LAST_STAGE_REACH):
-            unmeasured.append(m.case.name)
+            bound = m.last_stage_bound
+            stage = (f"10% -> {100 * end:.2g}% (the run ended first) in {x:.2g} x the time at the "
+                     f"flow before it, the whole stage at least {bound:.2g} x at its final rate")
+            if not bound > SLOWED:
+                undecided.append(m.case.name)
         where = (f" ({100 * m.left_in_hopper_share:.0f}% of it in the hopper)"
                  if math.isfinite(m.left_in_hopper_share) else "")
         parts.append(f"{m.case.name}: {stage}, empty {_t(m)}{where}")
@@ -194,18 +224,28 @@ def finding_1(measured, engine):
     if trapped:       # the drain stops short of any last stage: not the paper's slow tail
         return (text + f"; in {' and '.join(trapped)} the powder is held by an arch above 10% of "
                 "the fill: no last stage to slow"), False
-    fast = [m.case.name for m in still if m.case.name not in unmeasured and m.last_stage_ratio <= SLOWED]
     if fast:          # the paper's tail is slow in every still drain: one that is not decides
-        return (text + f"; the last stage of {' and '.join(fast)} is no slower than "
-                f"{SLOWED:g} x the flow before it"), False
-    # a run cut short is slowed for certain once the time it already spent exceeds the bound
-    slowed_short = [m.case.name for m in still if m.case.name in unmeasured
-                    and math.isfinite(m.last_stage_bound) and m.last_stage_bound > SLOWED]
-    unmeasured = [n for n in unmeasured if n not in slowed_short]
-    if unmeasured:    # a run that ends above 5.5% of its fill says too little of the last stage
-        return (text + f"; the last stage (10% to 1% of the fill) was not reached to "
-                f"{100 * LAST_STAGE_REACH:g}% in {' and '.join(unmeasured)}: not measured"), None
-    return text, all(m.case.name in slowed_short or m.last_stage_ratio > SLOWED for m in still)
+        return text + f"; the last stage of {' and '.join(fast)} is no slower than {SLOWED:g} x", False
+    if undecided:
+        return text + f"; {' and '.join(undecided)} cannot decide it: not measured", None
+    return text, True
+
+
+def _manipulation_pair(precessed: Measured, still: Measured) -> tuple[bool | None, str]:
+    """Whether precession removed what the still drain left, and why not when it did not."""
+    if still.trapped:
+        # held by an arch: precession removes it if its drain gets past 10% of the fill
+        if precessed.left_share <= 0.10:
+            return True, ""
+        if math.isfinite(precessed.arrested_s):
+            return False, f"{precessed.case.name} arrests too, above 10% of the fill"
+        return None, f"{precessed.case.name} was still draining above 10% when it ended"
+    if still.left_share > 0.10:
+        # the trapped powder is the last stage's: a still run that never got there
+        return None, f"{still.case.name} ended above 10% of the fill"
+    if _better(precessed, still):
+        return True, ""
+    return False, f"{precessed.case.name} leaves as much as {still.case.name} or more"
 
 
 def finding_2(measured, engine):
@@ -213,25 +253,19 @@ def finding_2(measured, engine):
     pairs = [(r["vp"], r["vs"]), (r["np"], r["ns"])]
     if not all(a and a.ok and b and b.ok for a, b in pairs):
         return "runs missing", None
-    parts, verdicts, early = [], [], []
+    parts, verdicts = [], []
     for precessed, still in pairs:
         arrested = f" (arrested at {still.arrested_s:.3g} s)" if still.trapped else ""
         parts.append(f"{still.case.name} {_t(still)}{arrested} -> precessed {_t(precessed)}")
-        if still.trapped:
-            # held by an arch: manipulation removes it if the precessed drain gets past 10%
-            verdicts.append(precessed.left_share <= 0.10)
-        elif still.left_share > 0.10:
-            # the trapped powder is the last stage's: a still run that never got there
-            early.append(still.case.name)
-        else:
-            verdicts.append(_better(precessed, still))
+        verdicts.append(_manipulation_pair(precessed, still))
     text = "; ".join(parts)
-    if False in verdicts:
-        return text + ("; the precessed drain of an arrested pair still ended above 10% of the "
-                       "fill" if any(s.trapped for _, s in pairs) else ""), False
-    if early:
-        return text + f"; {' and '.join(early)} ended above 10% of the fill: not measured", None
-    return text, all(verdicts)
+    failed = [why for ok, why in verdicts if ok is False]
+    if failed:
+        return text + "; " + "; ".join(failed), False
+    open_ = [why for ok, why in verdicts if ok is None]
+    if open_:
+        return text + "; " + "; ".join(open_) + ": not measured", None
+    return text, True
 
 
 def finding_3(measured, engine):
@@ -330,15 +364,16 @@ def finding_6(measured, engine):
 def finding_7(measured, engine):
     runs = [m for m in measured if m.case.sweep.startswith("separation") and m.case.engine == engine]
     done = [m for m in runs if m.ok]
-    # three gaps fit the no-flow law's two parameters with one to spare
     if len(done) < 3:
         return f"{len(done)} of {len(runs)} separations measured (3 needed)", None
     gaps = {gap_m(m): m for m in done}
     widest = gaps[max(gaps)]
     if not math.isfinite(widest.rate_kg_s) or widest.rate_kg_s <= 0:
         return f"the widest gap ({1e3 * max(gaps):g} mm) does not flow", None
-    # a complete run that drained under 1% of its fill has no rate: no flow
-    flows = {g: (m.rate_kg_s if math.isfinite(m.rate_kg_s) else 0.0) for g, m in sorted(gaps.items())}
+    # a complete run that drained under 1% of its fill has no rate, and one held by an arch
+    # stopped: no flow
+    flows = {g: (m.rate_kg_s if math.isfinite(m.rate_kg_s) and not m.trapped else 0.0)
+             for g, m in sorted(gaps.items())}
     text = ", ".join(f"{1e3 * g:g} mm {_rate(gaps[g])}" for g in flows)
     if len(done) < len(runs):
         text += f" ({len(runs) - len(done)} of {len(runs)} separations not measured)"
@@ -347,10 +382,12 @@ def finding_7(measured, engine):
         if any(flows[g] >= NO_FLOW * widest.rate_kg_s for g in flows if g < max(none)):
             return text + "; a narrower gap flows where a wider one does not: not monotone", None
         return text + f"; no flow at {1e3 * max(none):g} mm and below", True
-    # every gap flows: the paper too inferred its no-flow gap from the trend (Beverloo's
-    # slot law, W ~ (g - g0)^1.5, fitted to the rates; g0 > 0 is a gap where flow stops)
+    # every gap flows: the paper too inferred its no-flow gap from the trend (Beverloo's law
+    # of a square opening, W ~ (g - g0)^2.5, fitted to the rates; g0 > 0: flow stops there)
     _, g0, sd = no_flow_gap(list(flows), list(flows.values()))
-    text += f"; fit W ~ (g - g0)^1.5: g0 = {1e3 * g0:.2g} +- {1e3 * sd:.2g} mm"
+    text += f"; fit W ~ (g - g0)^2.5: g0 = {1e3 * g0:.2g} +- {1e3 * sd:.2g} mm"
+    if len(flows) < MIN_FIT_GAPS:   # one degree of freedom: its sd is no test
+        return text + f" ({MIN_FIT_GAPS} gaps needed for a verdict from the fit)", None
     if g0 - sd > 0:
         return text + " (nothing flows below g0)", True
     if g0 + sd < 0:
@@ -359,8 +396,9 @@ def finding_7(measured, engine):
 
 
 def no_flow_law(g, a, g0):
-    """Beverloo's slot law for the duct's gap: W = a (g - g0)^1.5, zero below g0."""
-    return a * np.clip(np.asarray(g, float) - g0, 0.0, None) ** 1.5
+    """Beverloo's law for the duct's square gap x gap opening: W = a (g - g0)^2.5, zero
+    below g0 (the slot law's 1.5 is for an opening long in one direction)."""
+    return a * np.clip(np.asarray(g, float) - g0, 0.0, None) ** 2.5
 
 
 def no_flow_gap(gaps_m: list[float], rates_kg_s: list[float]) -> tuple[float, float, float]:
@@ -368,12 +406,12 @@ def no_flow_gap(gaps_m: list[float], rates_kg_s: list[float]) -> tuple[float, fl
     curve_fit); inf sd with fewer than three gaps."""
     from scipy.optimize import curve_fit
     g, w = np.asarray(gaps_m, float), np.asarray(rates_kg_s, float)
-    # start from the straight line of W^(2/3) against g, whose root is g0
-    slope, intercept = np.polyfit(g, w ** (2 / 3), 1)
+    # start from the straight line of W^(1/2.5) against g, whose root is g0
+    slope, intercept = np.polyfit(g, w ** 0.4, 1)
     g0_start = -intercept / slope if slope > 0 else 0.0
     if len(g) < 3:
-        return max(slope, 0.0) ** 1.5, float(g0_start), math.inf
-    popt, pcov = curve_fit(no_flow_law, g, w, p0=(max(slope, 1e-12) ** 1.5, min(g0_start, 0.9 * g.min())),
+        return max(slope, 0.0) ** 2.5, float(g0_start), math.inf
+    popt, pcov = curve_fit(no_flow_law, g, w, p0=(max(slope, 1e-12) ** 2.5, min(g0_start, 0.9 * g.min())),
                            bounds=([0.0, -np.inf], [np.inf, float(g.min())]), maxfev=20000)
     sd = float(math.sqrt(pcov[1, 1])) if np.isfinite(pcov[1, 1]) and len(g) > 2 else math.inf
     return float(popt[0]), float(popt[1]), sd

@@ -101,7 +101,7 @@ def rate_figure(measured: list[fnd.Measured], sweep_start: str, st, out: Path) -
         elif (y > 0).sum() >= 3:
             a, g0, sd = fnd.no_flow_gap(list(1e-3 * x[y > 0]), list(y[y > 0]))
             ax.plot(xx, 1e3 * fnd.no_flow_law(1e-3 * xx, a, g0), "-", color=color,
-                    label=f"W ~ (g - g0)^1.5, g0 = {1e3 * g0:.2g} mm")
+                    label=f"W ~ (g - g0)^2.5, g0 = {1e3 * g0:.2g} mm")
     if by_frequency:
         from matplotlib.ticker import ScalarFormatter
         ax.set_xscale("log")
@@ -162,16 +162,19 @@ def write_report(study: Study | None = None, root: Path = RESULTS, out: Path = R
         f"{100 * metrics.MAX_FLOW_SHARE:g}% of the fill; windows span mass, not time, so a 1 s run "
         "and a whole drain of the same case give the same number.",
         "Last stage: the time from 10% to 1% of the fill over what the flow from 30% to 10% would "
-        f"take for it (a run that ends first: over the part it reached, if below "
-        f"{100 * fnd.LAST_STAGE_REACH:g}%); a liquid's head-driven drain gives 2.1, and above "
-        f"{fnd.SLOWED:g} the last stage is slowed (finding 1). A rate or time changes beyond "
+        "take for it; a liquid's head-driven drain gives 2.1, and above "
+        f"{fnd.SLOWED:g} the last stage is slowed (finding 1). A drain cut short counts as slowed "
+        "when a lower bound of its whole stage is above that: the time it spent plus the rest at "
+        f"its final rate (the last {100 * fnd.FINAL_WINDOW:g}% of its time in the stage), a bound "
+        "while the flow does not speed up again; it never counts as not slowed. A rate or time changes beyond "
         f"{100 * fnd.CHANGE:g}%; an emptied drain beats one that did not empty, and drains that did "
         "not empty are ranked by what they left. A drain arrested above 10% of the fill (an arch, "
-        "recorded by the DEM) has no last stage (finding 1: no), and precession removes its powder "
-        "only if the precessed drain gets below 10% (finding 2). A plateau is |d ln m / d ln f| + one sd < "
+        "recorded by the DEM) has no last stage (finding 1: no); precession removes its powder if "
+        "the precessed drain gets below 10%, not if it arrests too (finding 2). A plateau is |d ln m / d ln f| + one sd < "
         f"{fnd.PLATEAU_SLOPE:g} at the highest frequency (above it by more than one sd: no). No flow "
         f"is a rate under {100 * fnd.NO_FLOW:g}% of the widest gap's, or under 1% of the fill drained "
-        "in the run; where every gap flows, g0 of W ~ (g - g0)^1.5 fitted to the rates decides, "
+        "in the run, or an arch; where every gap flows, g0 of W ~ (g - g0)^2.5 (Beverloo, a square "
+        f"opening) fitted to at least {fnd.MIN_FIT_GAPS} gaps' rates decides, "
         "as the paper inferred its no-flow gap from the trend. A rate marked * drained under a fifth "
         "of the fill: Eq 39's window, not the maximum flow.",
         fill_note(study, measured),

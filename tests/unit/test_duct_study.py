@@ -135,7 +135,7 @@ def test_an_arch_that_holds_the_powder_is_no_slow_last_stage_and_precession_must
     text, reproduced = findings.finding_1(measured, "dem")
     assert reproduced is False and "arrested at 3 s" in text and "no last stage" in text, text
     text, reproduced = findings.finding_2(measured, "dem")
-    assert reproduced is False and "still ended above 10%" in text, text
+    assert reproduced is False and "not vibrated, precessed arrests too, above 10%" in text, text
     # precession that gets the arrested drain below 10% of the fill removes it
     with results_under(tmp_path):
         np_case = next(c for c in cases if c.name == "not vibrated, precessed")
@@ -144,56 +144,32 @@ def test_an_arch_that_holds_the_powder_is_no_slow_last_stage_and_precession_must
         measured = [findings.measure(c) for c in cases]
     text, reproduced = findings.finding_2(measured, "dem")
     assert reproduced is None and "not measured" in text, text   # the vibrated pair undecided
+    # a precessed drain still flowing above 10% when it ended decides nothing
+    with results_under(tmp_path):
+        _write_run(np_case, t, m0 * np.maximum(1 - t / 5.0, 0.30))
+        measured = [findings.measure(c) for c in cases]
+    text, reproduced = findings.finding_2(measured, "dem")
+    assert reproduced is None and "still draining above 10%" in text, text
 
 
-def test_the_no_flow_gap_is_fitted_from_three_measured_gaps(tmp_path):
-    """The two narrowest separations (the dearest runs) not run: 2, 1.5 and 1 mm with
-    W = A (g - 0.3 mm)^1.5 still give g0 = 0.3 mm, and the row says two are missing."""
+def test_the_no_flow_gap_needs_four_measured_gaps_for_a_verdict(tmp_path):
+    """The narrowest separations (the dearest runs) not run: W = A (g - 0.3 mm)^2.5 at 2,
+    1.5 and 1 mm fits g0 = 0.3 mm, but one degree of freedom tests nothing, so no verdict;
+    with 0.75 mm as well it decides, and the row says which gap is missing."""
     plan = study.load_study()
     gaps = study.cases(plan, sweeps=[4], engines=["continuum"])
-    with results_under(tmp_path):
-        for case in gaps:
-            gap_mm = 1e3 * case.scene_and_variant[0].geometry.duct_gap_m
-            if gap_mm >= 1.0:
-                t = np.linspace(0.0, 1.0, 200)
-                _write_run(case, t, 2e-3 - 1e-3 * (gap_mm - 0.3) ** 1.5 * t * 0.5)
-        measured = [findings.measure(c) for c in gaps]
-    text, reproduced = findings.finding_7(measured, "continuum")
-    assert reproduced is True and "g0 = 0.3 +-" in text and "2 of 5 separations not measured" in text, text
-
-
-def test_one_still_drain_with_a_quick_tail_decides_finding_1_and_a_long_cut_tail_is_slowed(tmp_path):
-    """Finding 1 needs every still drain slowed. A liquid's drain (2.1) in one decides it
-    whatever the other, cut short at 8%, would show. A drain cut short at 8% after a tail
-    at a tenth of its flow has spent 0.02 m0 / (W/10) = 0.2 m0/W in the stage, 2.2 times the
-    0.09 m0/W the whole 9% would take at W: not yet above 3, undecided; at a twentieth,
-    4.4: slowed for certain."""
-    plan = study.load_study()
-    cases = study.cases(plan, sweeps=[1], engines=["continuum"])
-    m0, rate, T = 2e-3, 1e-3, 3.0
-    t = np.linspace(0.0, T, 6001)
-
-    def cut(tail_share):    # constant rate W to 10%, then W x tail_share down to 8%
-        t10 = 0.9 * m0 / rate
-        t_end = t10 + 0.02 * m0 / (rate * tail_share)
-        tt = np.linspace(0.0, t_end, 4000)
-        return tt, np.where(tt <= t10, m0 - rate * tt, 0.1 * m0 - rate * tail_share * (tt - t10))
-
-    def verdict(vs, ns):
-        with results_under(tmp_path):
-            for case in cases:
-                if case.name == "vibrated, still":
-                    _write_run(case, *vs)
-                elif case.name == "not vibrated, still":
-                    _write_run(case, *ns)
-            return findings.finding_1([findings.measure(c) for c in cases], "continuum")
-
-    text, reproduced = verdict((t, m0 * (1 - t / T) ** 2 + 1e-9), cut(0.1))
-    assert reproduced is False and "no slower than 3 x" in text, text
-    text, reproduced = verdict(cut(0.1), cut(0.05))
-    assert reproduced is None and "5.5% in vibrated, still: not measured" in text, text
-    text, reproduced = verdict(cut(0.05), cut(0.05))
-    assert reproduced is True, text
+    for narrowest, expected in ((1.0, None), (0.75, True)):
+        with results_under(tmp_path / str(narrowest)):
+            for case in gaps:
+                gap_mm = 1e3 * case.scene_and_variant[0].geometry.duct_gap_m
+                if gap_mm >= narrowest:
+                    t = np.linspace(0.0, 1.0, 200)
+                    _write_run(case, t, 2e-3 - 1e-3 * (gap_mm - 0.3) ** 2.5 * t * 0.5)
+            measured = [findings.measure(c) for c in gaps]
+        text, reproduced = findings.finding_7(measured, "continuum")
+        missing = 2 if narrowest == 1.0 else 1
+        assert reproduced is expected and "g0 = 0.3 +-" in text, text
+        assert f"{missing} of 5 separations not measured" in text, text
 
 
 def test_the_cost_counts_a_shared_run_once(tmp_path):
@@ -211,17 +187,18 @@ def test_the_cost_counts_a_shared_run_once(tmp_path):
 
 
 @pytest.mark.parametrize("no_flow_below_mm,g0_mm,expected",
-                         [(0.75, 0.0, True), (None, 0.3, True), (None, -0.5, False)])
+                         [(0.75, 0.0, True), (None, 0.15, True), (None, -0.5, False)])
 def test_no_flow_separation(tmp_path, no_flow_below_mm, g0_mm, expected):
-    """Rates W = A (g - g0)^1.5 at the sweep's gaps: no flow at and below 0.75 mm is found
-    directly; where every gap flows, the fit infers g0 = 0.3 mm (a gap where flow stops,
-    below the narrowest run) or -0.5 mm (none), within one sd of the exact rates."""
+    """Rates W = A (g - g0)^2.5 at the sweep's gaps: no flow at and below 0.75 mm is found
+    directly; where every gap flows, the fit infers g0 = 0.15 mm (a gap where flow stops,
+    below the narrowest run; at 0.5 mm the drain is still over 1% of the fill in 1 s) or
+    -0.5 mm (none), within one sd of the exact rates."""
     plan = study.load_study()
     gaps = study.cases(plan, sweeps=[4], engines=["continuum"])
     with results_under(tmp_path):
         for case in gaps:
             gap_mm = 1e3 * case.scene_and_variant[0].geometry.duct_gap_m
-            rate = 1e-3 * (gap_mm - g0_mm) ** 1.5
+            rate = 1e-3 * (gap_mm - g0_mm) ** 2.5
             if no_flow_below_mm is not None and gap_mm <= no_flow_below_mm:
                 rate = 0.0
             t = np.linspace(0.0, 1.0, 200)
@@ -282,12 +259,11 @@ def test_a_sweep_an_engine_does_not_run_says_so():
     assert "of 5 frequencies measured" in row.by_engine["continuum"][0]
 
 
-@pytest.mark.parametrize("left,verdict", [(0.04, True), (0.07, None)])
+@pytest.mark.parametrize("left,verdict", [(0.04, True), (0.07, True)])
 def test_a_last_stage_cut_short_is_measured_over_what_it_reached(tmp_path, left, verdict):
-    """A constant-rate drain W to 10% of the fill, then W/4, stopped at 4.5 s with `left`
-    of the fill: over 10% -> left the stage took 4 x the time at W (1%), so at 4% left
-    (two thirds of the stage) finding 1 calls it slowed; at 7% left (a third) it says
-    too little and the finding is not measured."""
+    """A constant-rate drain W to 10% of the fill, then W/4, stopped with `left` of the
+    fill: over 10% -> left the stage took 4 x the time at W (1%), and the rest at its final
+    W/4 makes the whole stage's bound 4 too, slowed, whether it stopped at 4% or 7%."""
     plan = study.load_study()
     still = [c for c in study.cases(plan, sweeps=[1], engines=["continuum"]) if "still" in c.name]
     m0, rate = 2e-3, 1e-3
