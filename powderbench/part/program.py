@@ -57,6 +57,8 @@ class Step(_Strict):
     @field_validator("gravity_direction")
     @classmethod
     def _unit_direction(cls, v):
+        if not all(math.isfinite(c) for c in v):
+            raise ValueError("not a finite vector; allowed any non-zero (x, y, z), unit 1")
         norm = math.sqrt(sum(c * c for c in v))
         if norm == 0:
             raise ValueError("a zero vector has no direction; allowed any non-zero (x, y, z), unit 1")
@@ -100,10 +102,11 @@ def load_program(path: Path) -> Program:
     return parse_program(data, str(path))
 
 
-def check_walls(program: Program, patches: list[str]) -> None:
+def check_walls(program: Program, patches: list[str], outlet: str) -> None:
     """A step may vibrate only walls the part has (its STL solids, the outlet excepted)."""
-    problems = [Problem(f"step.{i}.vibration.walls", w, f"no such wall; the part's: {', '.join(patches)}")
+    walls = [p for p in patches if p != outlet]
+    problems = [Problem(f"step.{i}.vibration.walls", w, f"no such wall; the part's: {', '.join(walls)}")
                 for i, s in enumerate(program.step) if s.vibration for w in s.vibration.walls
-                if w not in patches]
+                if w not in walls]
     if problems:
         raise SceneError(program.name, problems)

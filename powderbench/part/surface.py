@@ -13,7 +13,9 @@ and what would be allowed:
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+import re
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +34,12 @@ MIN_CELLS_ACROSS = 3
 MAX_THICKNESS_RAYS = 4000
 
 
+#: an STL solid becomes an OpenFOAM patch of its name
+PATCH_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+#: rays per chunk of the thickness cast, times the triangles, at most (memory: 3 doubles each)
+RAY_BUDGET = 2_000_000
+
+
 class PartRefusal(ValueError):
     """A part the suite will not mesh; the message names what, where and what is allowed."""
 
@@ -41,6 +49,7 @@ class PartSurface:
     name: str
     solids: dict[str, np.ndarray]        # name -> (n, 3, 3) triangles in m
     outlet: str                          # the solid that is the drain opening
+    cache: dict = field(default_factory=dict, repr=False)   # thickness_m's result
 
     @property
     def triangles(self) -> np.ndarray:
@@ -79,6 +88,10 @@ def read_solids(path: Path) -> dict[str, np.ndarray]:
     out = {k: np.concatenate(v) for k, v in solids.items()}
     if not sum(len(v) for v in out.values()):
         raise PartRefusal(f"PART = {path}: the STL has no triangles")
+    bad = [k for k in out if not PATCH_NAME.fullmatch(k)]
+    if bad:
+        raise PartRefusal(f"PART = {path}: solid name {bad[0]!r} cannot name a patch; allowed "
+                          "letters, digits and _ (starting with a letter or _)")
     return out
 
 
@@ -100,6 +113,7 @@ def load_part(path: Path, units: str, outlet: str | tuple = "outlet") -> PartSur
     else:
         part = _outlet_from_box(part, outlet, units)
     _check_outlet_touches(part)
+    _check_one_piece(part, Path(path).name)
     return part
 
 
@@ -139,16 +153,25 @@ def _check_closed(part: PartSurface, file_name: str) -> None:
 
 
 def _outlet_from_box(part: PartSurface, box: tuple, units: str) -> PartSurface:
-    lo, hi = (np.asarray(b, float) * UNITS_M[units] for b in box)
-    solids = dict(part.solids)
-    everything = np.concatenate(list(solids.values()))
-    inside = np.all((everything.mean(axis=1) >= lo) & (everything.mean(axis=1) <= hi), axis=1)
-    if not inside.any():
+    corners = np.asarray(box, float) * UNITS_M[units]
+    lo, hi = corners.min(axis=0), corners.max(axis=0)      # corners in any order
+    solids, outlet = {}, []
+    for name, tris in part.solids.items():
+        inside = np.all((tris.mean(axis=1) >= lo) & (tris.mean(axis=1) <= hi), axis=1)
+        solids[name] = tris[~inside]
+        outlet.append(tris[inside])
+    outlet = np.concatenate(outlet)
+    if not len(outlet):
         lo_b, hi_b = (", ".join(f"{v / UNITS_M[units]:.6g}" for v in b) for b in part.bounds_m())
         raise PartRefusal(f"--outlet box {box} ({units}): no face of the cavity lies inside it; "
                           f"allowed a box around the drain opening, within the part's bounds "
                           f"({lo_b}) to ({hi_b}) {units}")
-    return PartSurface(part.name, {"walls": everything[~inside], "outlet": everything[inside]}, "outlet")
+    if "outlet" in solids and len(solids["outlet"]):
+        raise PartRefusal("--outlet box: the STL has a solid named 'outlet' already; name it "
+                          "with --outlet outlet, or rename the solid")
+    solids = {k: v for k, v in solids.items() if len(v)}
+    solids["outlet"] = outlet
+    return PartSurface(part.name, solids, "outlet")
 
 
 def _check_outlet_touches(part: PartSurface) -> None:
@@ -167,41 +190,95 @@ def _check_outlet_touches(part: PartSurface) -> None:
                           "cavity's surface")
 
 
+def _check_one_piece(part: PartSurface, file_name: str) -> None:
+    """One cavity: the triangles connected through shared vertices form one piece (another
+    piece would be meshed or not as the inside point falls, without an outlet of its own)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    tris = part.triangles
+    _, ids = np.unique(np.round(tris.reshape(-1, 3), 12), axis=0, return_inverse=True)
+    ids = ids.reshape(-1, 3)
+    n_tri, n_vert = len(ids), int(ids.max()) + 1
+    rows = np.repeat(np.arange(n_tri), 3)
+    incidence = coo_matrix((np.ones(3 * n_tri), (rows, ids.ravel())), shape=(n_tri, n_vert)).tocsr()
+    pieces, label = connected_components(incidence @ incidence.T, directed=False)
+    if pieces > 1:
+        sizes = np.bincount(label)
+        far = tris[label == int(np.argmin(sizes))].reshape(-1, 3).mean(axis=0)
+        raise PartRefusal(f"{file_name}: the surface is {pieces} separate pieces (the smallest, "
+                          f"{int(sizes.min())} triangles, around {_mm(far)}); allowed one closed "
+                          "surface around one cavity")
+
+
+def _ray_hits(tris: np.ndarray, origin: np.ndarray, direction: np.ndarray,
+              min_t: float) -> np.ndarray:
+    """(rays, triangles) distances along each ray to each triangle it meets beyond min_t
+    (Moller-Trumbore), inf where it misses."""
+    e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
+    o, d = origin[:, None, :], direction[:, None, :]
+    p = np.cross(d, e2[None])
+    det = np.einsum("rtk,rtk->rt", np.broadcast_to(e1[None], p.shape), p)
+    ok = np.abs(det) > 1e-30
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    s = o - tris[None, :, 0]
+    u = np.einsum("rtk,rtk->rt", s, p) * inv
+    q = np.cross(s, np.broadcast_to(e1[None], s.shape))
+    v = np.einsum("rtk,rtk->rt", np.broadcast_to(d, q.shape), q) * inv
+    t = np.einsum("rtk,rtk->rt", np.broadcast_to(e2[None], q.shape), q) * inv
+    hit = ok & (u >= -1e-9) & (v >= -1e-9) & (u + v <= 1 + 1e-9) & (t > min_t)
+    return np.where(hit, t, np.inf)
+
+
+def contains(part: PartSurface, point: np.ndarray) -> bool:
+    """Whether a point is inside the closed surface: an odd number of crossings along a
+    direction no face of a grid-aligned part lies along."""
+    direction = np.array([[0.5773, 0.5574, 0.5966]])
+    direction /= np.linalg.norm(direction)
+    hits = _ray_hits(part.triangles, np.asarray(point, float)[None, :], direction, 0.0)
+    return int(np.isfinite(hits).sum()) % 2 == 1
+
+
 def thickness_m(part: PartSurface, max_rays: int = MAX_THICKNESS_RAYS) -> tuple[float, np.ndarray, np.ndarray]:
     """(the thinnest local thickness, where (its ray's start), a point inside the cavity):
     from the centroid of each of the largest faces, the distance along its inward normal
-    to the nearest other face (Moller-Trumbore); the inside point is the middle of the
-    longest such ray."""
+    to the nearest other face; the inside point is the middle of the longest such ray that
+    contains() confirms. Computed once per part. Only the max_rays largest faces cast rays,
+    so a thin spot made only of small faces can be missed."""
+    if part.cache.get("thickness") is not None:
+        return part.cache["thickness"]
     tris = part.triangles
-    e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
-    normal = np.cross(e1, e2)
+    normal = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
     area = np.linalg.norm(normal, axis=1)
     chosen = np.argsort(-area)[:max_rays]
     origin = tris[chosen].mean(axis=1)
     direction = -normal[chosen] / area[chosen, None]        # inward (normals point out)
     hits = np.full(len(chosen), np.inf)
-    for start in range(0, len(chosen), 256):
-        sl = slice(start, start + 256)
-        o, d = origin[sl, None, :], direction[sl, None, :]
-        p = np.cross(d, e2[None])
-        det = np.einsum("rtk,rtk->rt", np.broadcast_to(e1[None], p.shape), p)
-        ok = np.abs(det) > 1e-30
-        inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
-        s = o - tris[None, :, 0]
-        u = np.einsum("rtk,rtk->rt", s, p) * inv
-        q = np.cross(s, np.broadcast_to(e1[None], s.shape))
-        v = np.einsum("rtk,rtk->rt", np.broadcast_to(d, q.shape), q) * inv
-        t = np.einsum("rtk,rtk->rt", np.broadcast_to(e2[None], q.shape), q) * inv
-        scale = np.sqrt(area.max())
-        hit = ok & (u >= -1e-9) & (v >= -1e-9) & (u + v <= 1 + 1e-9) & (t > 1e-6 * scale)
-        hits[sl] = np.where(hit, t, np.inf).min(axis=1)
+    chunk = max(1, RAY_BUDGET // len(tris))
+    min_t = 1e-6 * math.sqrt(area.max())
+    for start in range(0, len(chosen), chunk):
+        sl = slice(start, start + chunk)
+        hits[sl] = _ray_hits(tris, origin[sl], direction[sl], min_t).min(axis=1)
     if not np.isfinite(hits).any():
         raise PartRefusal(f"{part.name}: no inward ray meets the surface again; allowed a closed "
                           "surface with its normals out of the cavity")
     i = int(np.argmin(hits))
-    j = int(np.argmax(np.where(np.isfinite(hits), hits, -np.inf)))
-    inside = origin[j] + direction[j] * hits[j] / 2
-    return float(hits[i]), origin[i], inside
+    inside = None
+    for j in np.argsort(-np.where(np.isfinite(hits), hits, -np.inf))[:50]:
+        candidate = origin[j] + direction[j] * hits[j] / 2
+        if np.isfinite(hits[j]) and contains(part, candidate):
+            inside = candidate
+            break
+    if inside is None:
+        raise PartRefusal(f"{part.name}: no point found inside the cavity (50 rays tried); "
+                          "allowed a closed surface with its normals out of the cavity")
+    part.cache["thickness"] = (float(hits[i]), origin[i], inside)
+    return part.cache["thickness"]
+
+
+def _cells_text(cells: float) -> str:
+    """Three figures, but never rounded up to the allowed MIN_CELLS_ACROSS (2.99999: 2.99)."""
+    text = f"{cells:.3g}"
+    return text if float(text) < MIN_CELLS_ACROSS else f"{math.floor(100 * cells) / 100:g}"
 
 
 def check_thickness(part: PartSurface, level: str, cell_m: float, levels: dict[str, float]) -> float:
@@ -209,15 +286,16 @@ def check_thickness(part: PartSurface, level: str, cell_m: float, levels: dict[s
     MIN_CELLS_ACROSS across it (naming the coarsest level that would resolve it)."""
     thin, where, _ = thickness_m(part)
     # an STL's float32 coordinates put a 1.5 mm channel at 1.4999998 mm: not a thinner one
-    slack = 1 - 1e-6
-    if thin < MIN_CELLS_ACROSS * cell_m * slack:
+    lo, hi = part.bounds_m()
+    slack = 4 * 2.0 ** -23 * float(np.abs(np.concatenate([lo, hi])).max())
+    if thin + slack < MIN_CELLS_ACROSS * cell_m:
         fine = [n for n, c in sorted(levels.items(), key=lambda kv: -kv[1])
-                if thin >= MIN_CELLS_ACROSS * c * slack]
+                if thin + slack >= MIN_CELLS_ACROSS * c]
         hint = (f"level '{fine[0]}' ({1e3 * levels[fine[0]]:g} mm cells) resolves it" if fine else
                 f"no level does: the finest has {1e3 * min(levels.values()):g} mm cells")
         raise PartRefusal(
             f"--level = {level}: the cavity is {1e3 * thin:.3g} mm thin at "
             f"({1e3 * where[0]:.4g}, {1e3 * where[1]:.4g}, {1e3 * where[2]:.4g}) mm, "
-            f"{thin / cell_m:.2g} cells of {1e3 * cell_m:g} mm; allowed at least "
+            f"{_cells_text(thin / cell_m)} cells of {1e3 * cell_m:g} mm; allowed at least "
             f"{MIN_CELLS_ACROSS} cells across: {hint}")
     return thin

@@ -112,3 +112,41 @@ def test_a_program_step_with_a_missing_unit_is_refused():
         parse_program({"name": "x", "step": [{"duration_s": 1, "gravity_direction": [0, -1, 0],
                                               "vibration": {"walls": ["walls"], "frequency_Hz": 20,
                                                             "amplitude": 1e-4}}]})
+
+
+def test_a_surface_in_two_pieces_is_refused(tmp_path):
+    # the U-bend and a separate closed box: the inside point could fall in the box, which
+    # has no outlet (review of session 16)
+    solids = read_solids(PARTS / "u_bend.stl")
+    solids["walls"] = np.concatenate([solids["walls"], _cube((20, 0, 0), 1.0)])
+    path = write_ascii_stl(tmp_path / "two.stl", solids)
+    with pytest.raises(PartRefusal, match=r"two.stl: the surface is 2 separate pieces \(the smallest, "
+                                          r"12 triangles, around \(20.5, 0.5, 0.5\) mm\)"):
+        load_part(path, "mm")
+
+
+def test_an_outlet_box_keeps_the_other_solids_and_takes_its_corners_in_any_order():
+    part = load_part(PARTS / "u_bend.stl", "mm", outlet=((7.5, 9.1, 1.5), (6, 8.9, 0)))
+    assert part.outlet == "outlet" and len(part.solids["outlet"]) == 2
+    assert len(part.solids["walls"]) == 122
+
+
+def test_a_solid_name_that_cannot_name_a_patch_is_refused(tmp_path):
+    path = write_ascii_stl(tmp_path / "named.stl", {"my-walls": _cube((0, 0, 0), 2.0)})
+    with pytest.raises(PartRefusal, match=r"solid name 'my-walls' cannot name a patch"):
+        read_solids(path)
+
+
+def test_a_tilted_channel_far_from_the_origin_keeps_its_three_cells():
+    """A 1.5 mm square channel tilted and 123 mm from the origin: its float32 coordinates
+    put its thickness a few 1e-6 under 1.5 mm (review of session 16); the slack scales
+    with the coordinates, so it still passes at 0.5 mm cells, and its inside point is in."""
+    from powderbench.part.surface import PartSurface, contains
+    from scipy.spatial.transform import Rotation
+    tris = boundary_triangles(np.ones((1, 1, 8), bool), 1.5e-3)["walls"]
+    rot = Rotation.from_euler("xyz", [23, 37, 11], degrees=True)
+    moved = (rot.apply(tris.reshape(-1, 3)) + 0.123).reshape(-1, 3, 3).astype(np.float32).astype(float)
+    part = PartSurface("tilted", {"walls": moved[2:], "outlet": moved[:2]}, "outlet")
+    thin = check_thickness(part, "smoke", PART_LEVELS_M["smoke"], PART_LEVELS_M)
+    assert thin == pytest.approx(1.5e-3, rel=1e-4)
+    assert contains(part, thickness_m(part)[2]) and not contains(part, np.array([0.0, 0.0, 0.0]))
