@@ -28,7 +28,11 @@ PAPER_CORE_HOURS_2MM = 12 * (2 + 14 / 60)
 PAPER_CORE_HOURS_05MM = 12 * (21 + 44 / 60)
 
 
-def _verdict(value) -> str:
+def _verdict(value, text: str = "") -> str:
+    """yes, no; for an undecided finding "not run" where the study runs no case of it for
+    that engine, else "not yet" (its cases are missing or cannot decide it)."""
+    if value is None and text.startswith("not run"):
+        return "not run"
     return {True: "yes", False: "no", None: "not yet"}[value]
 
 
@@ -37,7 +41,7 @@ def findings_table(found: list[fnd.Finding]) -> pd.DataFrame:
     for f in found:
         cont, dem = f.by_engine.get("continuum", ("", None)), f.by_engine.get("dem", ("", None))
         rows.append({"finding": f.number, "paper": f.paper, "continuum": cont[0], "DEM": dem[0],
-                     "reproduced? (continuum / DEM)": f"{_verdict(cont[1])} / {_verdict(dem[1])}"})
+                     "reproduced? (continuum / DEM)": f"{_verdict(cont[1], cont[0])} / {_verdict(dem[1], dem[0])}"})
     return pd.DataFrame(rows)
 
 

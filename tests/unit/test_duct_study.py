@@ -256,6 +256,8 @@ def test_a_sweep_an_engine_does_not_run_says_so():
     measured = [findings.Measured(c, "missing", "run") for c in study.cases(plan)]
     row = next(f for f in findings.findings(measured) if f.number == 4)
     assert row.by_engine["dem"] == ("not run: studies/duct.toml has no dem cases in this sweep", None)
+    table = report.findings_table(findings.findings(measured))
+    assert table.loc[table.finding == 4, "reproduced? (continuum / DEM)"].item().endswith("/ not run")
     assert "of 5 frequencies measured" in row.by_engine["continuum"][0]
 
 
