@@ -116,7 +116,7 @@ def test_a_program_step_with_a_missing_unit_is_refused():
 
 def test_a_surface_in_two_pieces_is_refused(tmp_path):
     # the U-bend and a separate closed box: the inside point could fall in the box, which
-    # has no outlet (review of session 16)
+    # has no outlet
     solids = read_solids(PARTS / "u_bend.stl")
     solids["walls"] = np.concatenate([solids["walls"], _cube((20, 0, 0), 1.0)])
     path = write_ascii_stl(tmp_path / "two.stl", solids)
@@ -139,7 +139,7 @@ def test_a_solid_name_that_cannot_name_a_patch_is_refused(tmp_path):
 
 def test_a_tilted_channel_far_from_the_origin_keeps_its_three_cells():
     """A 1.5 mm square channel tilted and 123 mm from the origin: its float32 coordinates
-    put its thickness a few 1e-6 under 1.5 mm (review of session 16); the slack scales
+    put its thickness a few 1e-6 under 1.5 mm; the slack scales
     with the coordinates, so it still passes at 0.5 mm cells, and its inside point is in."""
     from powderbench.part.surface import PartSurface, contains
     from scipy.spatial.transform import Rotation
