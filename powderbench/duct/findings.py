@@ -337,28 +337,41 @@ def _angles(measured, engine, omega):
 
 
 def finding_5(measured, engine):
-    parts, ok = [], []
+    # the paper claims the minimum at both rates: one rate measured at every angle without it
+    # decides "no" before the other rate is complete
+    parts, verdicts = [], []
     for omega in (0.1, 1.0):
         runs = _angles(measured, engine, omega)
         if len(runs) < 5 or not all(m.ok for m in runs.values()):
-            return f"{sum(m.ok for m in runs.values())} of 5 angles at {omega:g} rad/s measured", None
+            parts.append(f"{omega:g} rad/s: {sum(m.ok for m in runs.values())} of 5 angles measured"
+                         + "".join(f", {a:g} deg {_t(runs[a])}" for a in runs if runs[a].ok))
+            verdicts.append(None)
+            continue
         best = min(runs, key=lambda a: _drain_key(runs[a]))
         edges = (min(runs), max(runs))
-        ok.append(5 <= best <= 10 and all(_better(runs[best], runs[a]) for a in edges))
+        verdicts.append(5 <= best <= 10 and all(_better(runs[best], runs[a]) for a in edges))
         by = "time to empty" if math.isfinite(runs[best].time_to_empty_s) else "share left at the end"
         parts.append(f"{omega:g} rad/s: " + ", ".join(f"{a:g} deg {_t(runs[a])}" for a in runs)
                      + f" (best by {by}: {best:g} deg)")
-    return "; ".join(parts), all(ok)
+    if False in verdicts:
+        return "; ".join(parts), False
+    return "; ".join(parts), None if None in verdicts else True
 
 
 def finding_6(measured, engine):
     slow, fast = _angles(measured, engine, 0.1), _angles(measured, engine, 1.0)
-    pairs = [(a, slow[a], fast[a]) for a in slow if a and a in fast]
-    if not pairs or not all(s.ok and f.ok for _, s, f in pairs):
+    angles = sorted({a for a in (*slow, *fast) if a})
+    pairs = [(a, slow[a], fast[a]) for a in angles
+             if a in slow and a in fast and slow[a].ok and fast[a].ok]
+    if not pairs:
         return "runs missing", None
     raised = [_better(s, f) for _, s, f in pairs]     # the faster precession drains worse
     text = "; ".join(f"{a:g} deg: {_t(s)} at 0.1 rad/s, {_t(f)} at 1 rad/s" for a, s, f in pairs)
-    return text + f" (1 rad/s worse in {sum(raised)} of {len(raised)})", sum(raised) > len(raised) / 2
+    text += f" (1 rad/s worse in {sum(raised)} of {len(raised)})"
+    # a majority of some pairs is no verdict: the pairs left out could turn it
+    if len(pairs) < len(angles):
+        return text + f"; {len(pairs)} of {len(angles)} angle pairs measured", None
+    return text, sum(raised) > len(raised) / 2
 
 
 def finding_7(measured, engine):

@@ -340,6 +340,55 @@ def test_an_emptied_drain_beats_drains_that_did_not_empty(tmp_path):
     assert reproduced is True and "best by time to empty: 7.5 deg" in text, text
 
 
+def _without(measured, omega):
+    """The measures with the cases at a precession rate of omega (rad/s) not run."""
+    def at(m):
+        man = m.case.scene_and_variant[0].operations.manipulation
+        return man is not None and man.precession_half_angle_deg > 0 and \
+            math.isclose(man.precession_rate_rad_s, omega)
+    return [findings.Measured(m.case, "missing", "run") if at(m) else m for m in measured]
+
+
+def test_one_rate_without_the_minimum_decides_finding_5_before_the_other_is_run(tmp_path):
+    """The paper claims the 5-10 deg minimum at 0.1 and 1 rad/s both: drains that empty
+    fastest at 0 deg (rate falling with the angle) at 1 rad/s decide "no" while 0.1 rad/s is
+    still missing; with the minimum at 7.5 deg the missing rate leaves it undecided."""
+    m0 = 2e-3
+
+    def falling(angle, t):
+        return np.maximum(m0 - m0 / 2.0 * (1 - angle / 40) * t, 0.005 * m0)
+
+    def peaked(angle, t):
+        return np.maximum(m0 - m0 / 2.0 * (1.5 - abs(angle - 7.5) / 25) * t, 0.005 * m0)
+    text, reproduced = findings.finding_5(_without(_angle_runs(tmp_path, falling), 0.1), "continuum")
+    assert reproduced is False and "best by time to empty: 0 deg" in text, text
+    assert "0.1 rad/s: 1 of 5 angles measured" in text, text
+    text, reproduced = findings.finding_5(_without(_angle_runs(tmp_path, peaked), 0.1), "continuum")
+    assert reproduced is None and "best by time to empty: 7.5 deg" in text, text
+
+
+def test_finding_6_waits_for_every_angle_pair(tmp_path):
+    """Finding 6 on drains whose rate at 1 rad/s is 20% below that at 0.1 rad/s (more than
+    the 5% change): "yes" with all four angle pairs, no verdict while one rate is missing,
+    though the measured pairs are printed."""
+    m0 = 2e-3
+    plan = study.load_study()
+    cases = study.cases(plan, sweeps=[2], engines=["continuum"])
+    with results_under(tmp_path):
+        for case in cases:
+            man = case.scene_and_variant[0].operations.manipulation
+            fast = man is not None and math.isclose(man.precession_rate_rad_s, 1.0)
+            t = np.linspace(0.0, 4.5, 901)
+            m = np.maximum(m0 - m0 / 2.0 * (0.8 if fast else 1.0) * t, 0.005 * m0)
+            _write_run(case, t, m)
+        measured = [findings.measure(c) for c in cases]
+    text, reproduced = findings.finding_6(measured, "continuum")
+    assert reproduced is True and "1 rad/s worse in 4 of 4" in text, text
+    measured[-1] = findings.Measured(measured[-1].case, "interrupted", "run")
+    text, reproduced = findings.finding_6(measured, "continuum")
+    assert reproduced is None and "3 of 4 angle pairs measured" in text, text
+
+
 def test_the_duct_state_weights_alpha_by_volume_and_theta_by_solids(tmp_path):
     """duct_state on fields written here (foamlib): two cells in the duct, alpha 0.1 and
     0.4 in volumes 1 and 3 (mean 0.325), Theta 1 and 2 (solids-weighted (0.1 + 2.4) / 1.3),
