@@ -23,7 +23,8 @@ import numpy as np
 
 from ..comparisons import metrics
 from ..comparisons.metrics import fit_eq41
-from .state import duct_state
+from ..geometry import wavy_duct_heights_m
+from .state import duct_state, fullest_corner_share
 from .study import Case, Study, cases, run_of
 
 #: a difference counts (a rate or time "changes") beyond this relative amount
@@ -189,6 +190,17 @@ def _vibration_manipulation(measured, engine):
     return dict(zip(("vp", "vs", "np", "ns"), runs))
 
 
+def _corners(runs) -> str:
+    """Why precession can leave more: the share of the hopper's powder in its fullest corner
+    at the end (25%: the four alike), for the runs whose fields are in results/."""
+    shares = [(m.case.name, fullest_corner_share(m.case)) for m in runs if m.ok]
+    shares = [(name, s) for name, s in shares if s is not None]
+    if not shares:
+        return ""
+    return ("; the fullest hopper corner holds at the end (25%: the four alike) "
+            + ", ".join(f"{name} {100 * s:.0f}%" for name, s in shares))
+
+
 def finding_1(measured, engine):
     """Every still drain's last stage slowed (the paper's corners). An emptied drain decides
     by its ratio; one cut short only by its lower bound (above SLOWED: slowed), never "not
@@ -258,7 +270,7 @@ def finding_2(measured, engine):
         arrested = f" (arrested at {still.arrested_s:.3g} s)" if still.trapped else ""
         parts.append(f"{still.case.name} {_t(still)}{arrested} -> precessed {_t(precessed)}")
         verdicts.append(_manipulation_pair(precessed, still))
-    text = "; ".join(parts)
+    text = "; ".join(parts) + _corners(m for pair in pairs for m in pair)
     failed = [why for ok, why in verdicts if ok is False]
     if failed:
         return text + "; " + "; ".join(failed), False
@@ -353,9 +365,11 @@ def finding_5(measured, engine):
         by = "time to empty" if math.isfinite(runs[best].time_to_empty_s) else "share left at the end"
         parts.append(f"{omega:g} rad/s: " + ", ".join(f"{a:g} deg {_t(runs[a])}" for a in runs)
                      + f" (best by {by}: {best:g} deg)")
+    both = {m.case.name: m for omega in (0.1, 1.0) for m in _angles(measured, engine, omega).values()}
+    text = "; ".join(parts) + _corners(both.values())
     if False in verdicts:
-        return "; ".join(parts), False
-    return "; ".join(parts), None if None in verdicts else True
+        return text, False
+    return text, None if None in verdicts else True
 
 
 def finding_6(measured, engine):
@@ -367,11 +381,35 @@ def finding_6(measured, engine):
         return "runs missing", None
     raised = [_better(s, f) for _, s, f in pairs]     # the faster precession drains worse
     text = "; ".join(f"{a:g} deg: {_t(s)} at 0.1 rad/s, {_t(f)} at 1 rad/s" for a, s, f in pairs)
-    text += f" (1 rad/s worse in {sum(raised)} of {len(raised)})"
+    text += f" (1 rad/s worse in {sum(raised)} of {len(raised)})" + _centrifugal(*pairs[0][1:])
     # a majority of some pairs is no verdict: the pairs left out could turn it
     if len(pairs) < len(angles):
         return text + f"; {len(pairs)} of {len(angles)} angle pairs measured", None
     return text, sum(raised) > len(raised) / 2
+
+
+def _centrifugal(slow: Measured, fast: Measured) -> str:
+    """What sets the paper's mechanism apart from the sweep: Eq 38's acceleration, omega^2 r
+    at the domain's farthest point from the axis, against g; and how far gravity's azimuth
+    turns over the drain (omega t)."""
+    scene, _ = fast.case.scene_and_variant
+    g, man = scene.geometry, scene.operations.manipulation
+    half_m = max(g.hopper_width_m, g.outlet_width_m) / 2
+    top_m = wavy_duct_heights_m(g)[3]
+    axis = np.asarray(man.axis, dtype=float) / np.linalg.norm(man.axis)
+    corners = np.array([(x, y, z) for x in (-half_m, half_m) for y in (0.0, top_m)
+                        for z in (-half_m, half_m)]) - np.asarray(man.origin_m)
+    r_m = float(np.max(np.linalg.norm(corners - np.outer(corners @ axis, axis), axis=1)))
+    omega = man.precession_rate_rad_s
+    share = omega ** 2 * r_m / float(np.linalg.norm(scene.operations.gravity_m_s2))
+    return (f"; Eq 38 at {omega:g} rad/s is at most {100 * share:.2g}% of g here (r <= "
+            f"{1e3 * r_m:.2g} mm from the axis), while gravity's azimuth turns {omega * fast.simulated_s:.2g}"
+            f" rad over the {fast.simulated_s:.2g} s drain ({_turn(slow):.2g} rad at {_turn(slow, rate=True):g} rad/s)")
+
+
+def _turn(m: Measured, rate: bool = False) -> float:
+    omega = m.case.scene_and_variant[0].operations.manipulation.precession_rate_rad_s
+    return omega if rate else omega * m.simulated_s
 
 
 def finding_7(measured, engine):

@@ -369,8 +369,8 @@ def test_one_rate_without_the_minimum_decides_finding_5_before_the_other_is_run(
 
 def test_finding_6_waits_for_every_angle_pair(tmp_path):
     """Finding 6 on drains whose rate at 1 rad/s is 20% below that at 0.1 rad/s (more than
-    the 5% change): "yes" with all four angle pairs, no verdict while one rate is missing,
-    though the measured pairs are printed."""
+    the 5% change): "yes" with all four angle pairs, no verdict while one is missing, though
+    the measured pairs are printed; and the size of Eq 38's centrifugal term beside them."""
     m0 = 2e-3
     plan = study.load_study()
     cases = study.cases(plan, sweeps=[2], engines=["continuum"])
@@ -384,6 +384,8 @@ def test_finding_6_waits_for_every_angle_pair(tmp_path):
         measured = [findings.measure(c) for c in cases]
     text, reproduced = findings.finding_6(measured, "continuum")
     assert reproduced is True and "1 rad/s worse in 4 of 4" in text, text
+    # Eq 38 by hand: 1 rad/s^2 x the 10 mm hopper's corner, 5 sqrt(2) mm from the y axis
+    assert f"at most {100 * 5e-3 * math.sqrt(2) / 9.81:.2g}% of g" in text, text
     measured[-1] = findings.Measured(measured[-1].case, "interrupted", "run")
     text, reproduced = findings.finding_6(measured, "continuum")
     assert reproduced is None and "3 of 4 angle pairs measured" in text, text
@@ -415,3 +417,41 @@ def test_the_duct_state_weights_alpha_by_volume_and_theta_by_solids(tmp_path):
         state = duct_state(case, "0.5")
     assert math.isclose(state.alpha, 0.325, rel_tol=1e-12)
     assert math.isclose(state.theta_m2_s2, 2.5 / 1.3, rel_tol=1e-12)
+
+
+def _write_fields(folder, fields_at):
+    from foamlib import FoamFieldFile
+    for time, fields in fields_at.items():
+        (folder / time).mkdir(parents=True, exist_ok=True)
+        for name, values in fields.items():
+            FoamFieldFile(folder / time / name).internal_field = np.array(values, dtype=float)
+
+
+@pytest.mark.parametrize("half_domain", [False, True])
+def test_the_fullest_corner_share_counts_the_hopper_at_the_last_write(tmp_path, half_domain):
+    """fullest_corner_share on fields written here: hopper cells in three quadrants holding
+    solids 0.5 x 2, 0.25 x 1 and 0.25 x 1 at the last write (4.5 s), a duct cell that must
+    not count and an earlier write that must not be read: the fullest holds 1/2. A half
+    domain (z >= 0 only) mirrors: cells 1 (x > 0) and 1 (x < 0) of solids, so each of the
+    four quadrants holds 1/4."""
+    from powderbench.duct.state import fullest_corner_share
+    from powderbench.geometry import wavy_duct_heights_m
+    plan = study.load_study()
+    case = next(c for c in study.cases(plan, sweeps=[1], engines=["continuum"])
+                if c.name == "not vibrated, precessed")
+    scene, variant = case.scene_and_variant
+    _, duct_top, _, _ = wavy_duct_heights_m(scene.geometry)
+    y, z = duct_top + 1e-3, 1e-3
+    if half_domain:
+        centres = [[1e-3, y, z], [-1e-3, y, z], [0, duct_top - 1e-3, z]]
+        alpha, expected = [0.5, 0.5, 0.6], 0.25
+    else:
+        centres = [[1e-3, y, z], [-1e-3, y, z], [-1e-3, y, -z], [0, duct_top - 1e-3, 0]]
+        alpha, expected = [0.5, 0.25, 0.25, 0.6], 0.5
+    with results_under(tmp_path):
+        folder = run_dir(scene.name, "continuum", "standard", variant) / "case"
+        _write_fields(folder, {"0": {"C": centres, "V": [2.0] * len(centres)},
+                               "2.25": {"alpha.particles": [0.6] * len(centres)},
+                               "4.5": {"alpha.particles": alpha}})
+        share = fullest_corner_share(case)
+    assert math.isclose(share, expected, rel_tol=1e-12), share
