@@ -25,6 +25,7 @@ from ..comparisons import metrics
 from ..comparisons.metrics import fit_eq41
 from ..geometry import wavy_duct_heights_m
 from .state import duct_state, fullest_corner_share
+from ..scenes import scene_hash
 from .study import Case, Study, cases, run_of
 
 #: a difference counts (a rate or time "changes") beyond this relative amount
@@ -73,6 +74,9 @@ class Measured:
     cpu_s: float = math.nan
     arrested_s: float = math.nan             # the DEM's arrested flow (an arch): when it stopped
     ts: object = None
+    # a complete run of this very case made by other engine code than the checked-out one:
+    # which (used, and said so; `duct-study --run --refresh` re-runs it)
+    other_code: str = ""
 
     @property
     def trapped(self) -> bool:
@@ -84,10 +88,21 @@ class Measured:
         return self.status == "complete"
 
 
+def other_code(case: Case, run, stale: str) -> str:
+    """'' unless the run is stale by its engine code alone (its scene hashes as the case's
+    does now): then the code it was made at. A study spans sittings in which the engines
+    change elsewhere; such a run still measures this case, a run of another scene never."""
+    rec = run.record
+    if not stale or rec is None or rec.scene_hash != scene_hash(case.scene_and_variant[0]):
+        return ""
+    return f"{rec.engine} code {rec.code_hash} (commit {rec.commit or 'unknown'})"
+
+
 def measure(case: Case) -> Measured:
     run, origin, stale = run_of(case)
-    status = "stale" if (stale and run.status == "complete") else run.status
-    out = Measured(case, status, origin)
+    made_at = other_code(case, run, stale)
+    status = "stale" if (stale and not made_at and run.status == "complete") else run.status
+    out = Measured(case, status, origin, other_code=made_at)
     if status != "complete" or run.ts is None:
         return out
     ts = run.ts

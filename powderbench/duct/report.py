@@ -53,7 +53,19 @@ def cases_table(measured: list[fnd.Measured]) -> pd.DataFrame:
         "left at end": cell(100 * m.left_share, ".2g", "%"),
         "last stage / flow before it": cell(m.last_stage_ratio, ".2g"),
         "simulated (s)": cell(m.simulated_s, ".3g"), "CPU (min)": cell(m.cpu_s / 60, ".1f"),
-        "source": m.origin} for m in measured])
+        "source": m.origin + (f", made by {m.other_code}" if m.other_code else "")} for m in measured])
+
+
+def code_note(done: list[fnd.Measured]) -> str:
+    """Which complete runs were made by engine code other than the checked-out one: used (the
+    same scene), and named, never mixed in silently."""
+    other = [m for m in done if m.other_code]
+    if not other:
+        return ""
+    codes = sorted({m.other_code for m in other})
+    return (f"; {len(other)} of them made by engine code other than the checked-out one "
+            f"({'; '.join(codes)}), used as the same scenes: `powderbench duct-study --run "
+            "--refresh` re-runs them")
 
 
 def drain_figure(measured: list[fnd.Measured], sweep: str, st, out: Path) -> Path | None:
@@ -156,6 +168,7 @@ def write_report(study: Study | None = None, root: Path = RESULTS, out: Path = R
             f"machine (2 cores); the paper: {PAPER_CORE_HOURS_2MM:.0f} core-hours per run at 2 mm "
             f"({PAPER_CORE_HOURS_2MM * len(drains):.0f} for these {len(drains)} drains) and "
             f"{PAPER_CORE_HOURS_05MM:.0f} at 0.5 mm, on 12 Xeon cores at 2.0 GHz")
+    cost += code_note(done)
     table, case_rows = findings_table(found), cases_table(measured)
     method = [
         "Every measure is over the whole domain (Eq 24): the maximum mass flow (Eq 39), the Eq 40 "

@@ -38,15 +38,15 @@ def test_every_case_is_a_valid_scene_and_shared_cases_are_one_run():
     assert len({(c.engine, c.sets) for c in cases}) < len(cases)
 
 
-def _write_run(case, t, mass_kg, arrested_s=None):
+def _write_run(case, t, mass_kg, arrested_s=None, code_hash=None, scene_hash_=None):
     scene, variant = case.scene_and_variant
     out = run_dir(scene.name, case.engine, "standard", variant)
     write_timeseries(out, pd.DataFrame({"t_s": t, "mass_in_domain_kg": mass_kg,
                                         "mass_out_kg": mass_kg[0] - mass_kg,
                                         "mass_in_hopper_kg": 0.9 * mass_kg}))
-    rec = RunRecord(scene=scene.name, scene_hash=scene_hash(scene), engine=case.engine,
+    rec = RunRecord(scene=scene.name, scene_hash=scene_hash_ or scene_hash(scene), engine=case.engine,
                     engine_version="test", level="standard",
-                    code_hash=engines.get(case.engine).code_hash(), variant=variant,
+                    code_hash=code_hash or engines.get(case.engine).code_hash(), variant=variant,
                     status="complete", simulated_s=float(t[-1]), cpu_s=1.0)
     # as the DEM records an arch (dem/runner: no particle left the orifice for a while)
     rec.extra["arrested"] = {"t_s": arrested_s, "passed": 1, "still_for_chunks": 2} if arrested_s else None
@@ -455,3 +455,29 @@ def test_the_fullest_corner_share_counts_the_hopper_at_the_last_write(tmp_path, 
                                "4.5": {"alpha.particles": alpha}})
         share = fullest_corner_share(case)
     assert math.isclose(share, expected, rel_tol=1e-12), share
+
+
+def test_a_run_made_by_other_engine_code_is_used_named_and_refreshed(tmp_path, monkeypatch):
+    """A complete 5 Hz run whose engine code hash is not the checked-out one, of the case's
+    own scene: measured (with the code named in the report) and left alone by --run, re-run
+    by --run --refresh. The same run of another scene hash is stale: not measured."""
+    plan = study.load_study()
+    sweep3 = study.cases(plan, sweeps=[3], engines=["continuum"])
+    case = next(c for c in sweep3 if c.name == "5 Hz")
+    t = np.linspace(0.0, 1.0, 101)
+    ran = []
+    monkeypatch.setattr(study.supervise, "run_child", lambda cmd, cwd: (ran.append(cmd), (1, ""))[1])
+    with results_under(tmp_path):
+        _write_run(case, t, 2e-3 - 1e-3 * t, code_hash="0123456789abcdef")
+        m = findings.measure(case)
+        assert m.ok and m.other_code.startswith("continuum code 0123456789abcdef"), m
+        assert "0123456789abcdef" in report.code_note([m])
+        assert "0123456789abcdef" in report.cases_table([m]).source.item()
+        for refresh, runs in ((False, len(sweep3) - 1), (True, len(sweep3))):
+            ran.clear()
+            study.run_missing(plan, sweeps=[3], engines=["continuum"], refresh=refresh)
+            assert len(ran) == runs, ran
+            assert any("operations.vibration.0.frequency_Hz=5" in cmd for cmd in ran) is refresh
+        _write_run(case, t, 2e-3 - 1e-3 * t, code_hash="0123456789abcdef", scene_hash_="f" * 16)
+        m = findings.measure(case)
+    assert m.status == "stale" and not m.ok and not m.other_code, m
