@@ -249,3 +249,96 @@ def test_bad_input_is_fatal_before_first_step(tmp_path, entry, message):
     assert "FOAM FATAL IO ERROR" in run.log and message in run.log, foamutil.tail(run.log)
     assert "gravityMotion" in run.log
     assert foamutil.time_steps(run.log) == []  # stopped before the first time step
+
+
+# ------------------------------------------------ (e) a part's program of steps
+PROGRAM_STEPS = [  # (duration s, gravity direction, half-angle deg, omega rad/s)
+    (0.010, (0, -1, 0), 0, 0),
+    (0.015, (1, 0, 0), 15, 40),
+    (0.015, (0, 0.6, 0.8), 0, 0),
+]
+
+
+def _g_program(t, gmag, steps):
+    """The program's g at t, built from the Python references above: step k holds
+    [t_k, t_k + duration), a still step points gravity along its direction, a precessing
+    step turns the cone about -direction with the step's own clock t - t_k."""
+    start = 0.0
+    for k, (duration, direction, half, omega) in enumerate(steps):
+        end = start + duration
+        if t < end - 1e-9 or k == len(steps) - 1:
+            d = np.asarray(direction, float) / np.linalg.norm(direction)
+            if half == 0:
+                return gmag * d
+            # default reference direction of gravityMotion.H: z unless the axis is along z
+            ref = (0, 0, 1) if np.linalg.norm(np.cross(-d, (0, 0, 1))) > 1e-6 else (1, 0, 0)
+            return gc.g_precessing_axis(t - start, gmag, half, omega, -d, ref)
+        start = end
+    raise AssertionError("unreachable")
+
+
+def _program_dict(steps, extra=""):
+    body = " ".join(
+        f"{{ duration {dur}; direction ({' '.join(map(str, d))}); halfAngle {h}; omega {w}; }}"
+        for dur, d, h, w in steps)
+    return f"type program; steps ( {body} ); {extra}\n"
+
+
+def test_program_steps_set_g_piecewise(tmp_path):
+    """type program: the logged g at every step equals the piecewise reference within 1e-6
+    (relative), switching direction at the step boundaries (t = 0.01 belongs to the
+    precessing step, t = 0.025 to the last), the precessing step turning 40 rad/s x 0.015 s
+    = 0.6 rad from its reference azimuth."""
+    gm = _program_dict(PROGRAM_STEPS, "centrifugal off;")
+    case = gc.write_case(tmp_path / "program", g=(0, -G, 0), end_time=0.04, gravity_motion=gm)
+    run = gc.run_solver(case)
+    logged = gc.logged_g(run.log)
+    assert len(logged) == 41, len(logged)
+    for t, g in logged:
+        assert _rel(g, _g_program(t, G, PROGRAM_STEPS)) < 1e-6, (t, g)
+    by_step = {round(t, 6): np.asarray(g) for t, g in logged}
+    assert _rel(by_step[0.009], (0, -G, 0)) < 1e-6
+    # the precessing step starts at its cone's reference azimuth: |g| along z is G sin 15
+    assert abs(by_step[0.01][2] - G * math.sin(math.radians(15))) < 1e-6 * G
+    assert _rel(by_step[0.03], (0, 0.6 * G, 0.8 * G)) < 1e-6
+    assert "program of 3 steps, 0.04 s" in run.log
+
+
+def test_program_centrifugal_source_follows_the_step(tmp_path):
+    """Eq 38 under a program: during a precessing step the written source is alpha rho
+    omega_k^2 r_perp about that step's axis (-direction) through the origin; in a still
+    step after it, none."""
+    steps = [(0.01, (0, -1, 0), 0, CF_OMEGA), (0.01, (0, -1, 0), 0, 0)]
+    origin = " ".join(map(str, CF_ORIGIN))
+    gm = _program_dict(steps, f"particlePhase particles; origin ({origin}); "
+                              "writeCentrifugalSource on;")
+    case = gc.write_case(tmp_path / "cf", size=CF_SIZE, cells=CF_CELLS, boundary="walls",
+                         g=(0, -G, 0), end_time=0.02, write_interval=0.005, gravity_motion=gm)
+    gc.run_solver(case)
+    c = gc.cell_centres(CF_SIZE, CF_CELLS)
+    acc = gc.centrifugal_acceleration(c, CF_OMEGA, (0, 1, 0), CF_ORIGIN)
+    # a time step is solved at its new time, so t = 0.01 is already the still step's
+    tdir = case / "0.005"
+    alpha = gc.read_field(tdir / "alpha.particles")
+    source = gc.read_field(tdir / "centrifugalSource.particles")
+    expected = alpha[:, None] * 8000.0 * acc
+    err = np.linalg.norm(source - expected, axis=1) / np.linalg.norm(expected, axis=1)
+    assert err.max() < 1e-6, err.max()
+    # in the still step the source is zero (W = 0)
+    still = gc.read_field(case / "0.02" / "centrifugalSource.particles")
+    assert np.abs(still).max() < 1e-12 * np.abs(expected).max()
+
+
+@pytest.mark.parametrize("entry, message", [
+    ("steps ( );", "steps is empty"),
+    ("steps ( { duration 0; direction (0 -1 0); } );", "step 0 has duration 0 s (allowed > 0)"),
+    ("steps ( { duration 1; direction (0 -1 0); halfAngle 90; } );", "halfAngle 90 deg (allowed [0, 90))"),
+    ("steps ( { duration 1; direction (0 0 0); } );", "direction = (0 0 0) has no direction"),
+])
+def test_program_bad_input_is_fatal_before_first_step(tmp_path, entry, message):
+    case = gc.write_case(tmp_path / "bad", end_time=0.01,
+                         gravity_motion=f"type program; {entry} centrifugal off;\n")
+    run = gc.run_solver(case, check=False)
+    assert run.returncode not in (0, None), run.returncode
+    assert "FOAM FATAL IO ERROR" in run.log and message in run.log, foamutil.tail(run.log)
+    assert foamutil.time_steps(run.log) == []

@@ -470,3 +470,33 @@ def test_wall_friction_slip_matches_closed_form(friction_runs):
         assert abs(abs(s["u_wall"][k]) - expected) <= 1e-2 * u_p, k
         branches.add(expected > 0)
     assert branches == {True, False}
+
+
+# --------------------------------------------------- a part's program: vibration windows
+def test_schedule_vibrates_only_within_its_windows(vibration_runs, tmp_path):
+    """`schedule ((start end frequency amplitude))`: within a window the wall is the
+    constantly vibrated wall, outside it the still one, exactly (1e-12, as the stock
+    equivalence above): a window over the first half matches the 1.25 mm run at 0.01 s, a
+    window over the second half matches the still run at 0.01 s and is hotter than it by
+    the end. A time step belongs to the window of its new time (it is solved there), so
+    the windows end at 0.0101 s to take in the step that ends at 0.01 s."""
+    common = dict(n_steps=100, write_interval=50, write_precision=17)
+    walls_pb = theta_bc("pb", E_WALLS, FREQ, 0.0)
+    first = dict(theta_bc("pb", E_FLOOR, 0.0, 0.0), schedule="((0 0.0101 25 1.25e-3))")
+    second = dict(theta_bc("pb", E_FLOOR, 0.0, 0.0), schedule="((0.0101 1 25 1.25e-3))")
+    runs = {name: run_case(tmp_path, name, theta_floor=bc, theta_walls=walls_pb, **common)
+            for name, bc in (("first", first), ("second", second))}
+    for name, reference in (("first", 1.25e-3), ("second", 0.0)):
+        case, p, run = runs[name]
+        case_r, _, run_r = vibration_runs[reference]
+        assert run.returncode == 0 and run_r.returncode == 0, fu.tail(run.log)
+        t, t_r = fu.time_dirs(case)[1], fu.time_dirs(case_r)[1]
+        assert t.name == t_r.name == "0.01"
+        a = wc.internal_field(t / "Theta.particles", p.nx * p.ny)
+        b = wc.internal_field(t_r / "Theta.particles", p.nx * p.ny)
+        assert max(rel_diff(x, y) for x, y in zip(a, b)) <= FIELD_TOL, name
+    case, p, _ = runs["second"]
+    still_case, _, _ = vibration_runs[0.0]
+    heated, still = near_floor_theta(case, p), near_floor_theta(still_case, p)
+    print(f"second-half window: bottom-row Theta {heated:.3g} against still {still:.3g}")
+    assert heated > 2.0 * still   # the margin of the V_rms test above

@@ -28,6 +28,152 @@ Foam::vector Foam::gravityMotion::unitVector
 }
 
 
+void Foam::gravityMotion::coneBasis
+(
+    const dictionary& dict,
+    const vector& n,
+    vector& e1,
+    vector& e2
+)
+{
+    // Default reference (0 0 1) reproduces Eq 35-37 for axis (0 1 0):
+    // e1 = z, e2 = y x z = x.
+    const vector defaultRef
+    (
+        mag(n ^ vector(0, 0, 1)) > 1e-6
+      ? vector(0, 0, 1)
+      : vector(1, 0, 0)
+    );
+    const vector ref(dict.getOrDefault<vector>("referenceDirection", defaultRef));
+    e1 = ref - (ref & n)*n;
+    if (mag(e1) < 1e-6*max(mag(ref), SMALL))
+    {
+        FatalIOErrorInFunction(dict)
+            << "gravityMotion: referenceDirection = " << ref
+            << " is parallel to the cone axis " << n << exit(FatalIOError);
+    }
+    e1 /= mag(e1);
+    e2 = n ^ e1;
+}
+
+
+void Foam::gravityMotion::readCentrifugal(const dictionary& dict)
+{
+    particlePhase_ = dict.get<word>("particlePhase");
+    if
+    (
+        particlePhase_ != fluid_.phase1().name()
+     && particlePhase_ != fluid_.phase2().name()
+    )
+    {
+        FatalIOErrorInFunction(dict)
+            << "gravityMotion: particlePhase = "
+            << particlePhase_ << " is neither "
+            << fluid_.phase1().name() << " nor "
+            << fluid_.phase2().name() << exit(FatalIOError);
+    }
+    origin_ = dict.get<point>("origin");
+
+    if (dict.getOrDefault<Switch>("writeCentrifugalSource", false))
+    {
+        centrifugalSourcePtr_.reset
+        (
+            new volVectorField
+            (
+                IOobject
+                (
+                    IOobject::groupName("centrifugalSource", particlePhase_),
+                    mesh_.time().timeName(),
+                    mesh_,
+                    IOobject::NO_READ,
+                    IOobject::AUTO_WRITE
+                ),
+                mesh_,
+                dimensionedVector(dimDensity*dimAcceleration, Zero)
+            )
+        );
+    }
+}
+
+
+const Foam::gravityMotion::programStep&
+Foam::gravityMotion::stepAt(const scalar t) const
+{
+    // A step owns [start, end); a time within a rounding of a boundary (the
+    // solver lands on it with adjustableRunTime) belongs to the next step.
+    const scalar tol = 1e-9*max(steps_.last().end, 1.0);
+    forAll(steps_, k)
+    {
+        if (t < steps_[k].end - tol)
+        {
+            return steps_[k];
+        }
+    }
+    return steps_.last();
+}
+
+
+void Foam::gravityMotion::readProgram(const dictionary& dict)
+{
+    type_ = motionType::program;
+    if (mag(g0_) < SMALL)
+    {
+        FatalIOErrorInFunction(dict)
+            << "gravityMotion program: constant/g = " << g0_
+            << " is zero; the program sets only g's direction"
+            << exit(FatalIOError);
+    }
+    const List<dictionary> stepDicts(dict.lookup("steps"));
+    if (stepDicts.empty())
+    {
+        FatalIOErrorInFunction(dict)
+            << "gravityMotion program: steps is empty; give one step or more"
+            << exit(FatalIOError);
+    }
+    steps_.setSize(stepDicts.size());
+    scalar start = 0;
+    bool rotates = false;
+    forAll(stepDicts, k)
+    {
+        const dictionary& sd = stepDicts[k];
+        const scalar duration = sd.get<scalar>("duration");
+        const scalar halfAngleDeg = sd.getOrDefault<scalar>("halfAngle", 0);
+        const scalar omega = sd.getOrDefault<scalar>("omega", 0);
+        // Written so that NaN is refused too
+        if (!(duration > 0) || !(halfAngleDeg >= 0 && halfAngleDeg < 90) || !(omega >= 0))
+        {
+            FatalIOErrorInFunction(dict)
+                << "gravityMotion program: step " << k << " has duration "
+                << duration << " s (allowed > 0), halfAngle " << halfAngleDeg
+                << " deg (allowed [0, 90)), omega " << omega
+                << " rad/s (allowed >= 0)" << exit(FatalIOError);
+        }
+        programStep& s = steps_[k];
+        s.start = start;
+        s.end = start + duration;
+        s.axis = -unitVector(sd, "direction", vector(0, -1, 0));
+        coneBasis(sd, s.axis, s.e1, s.e2);
+        s.halfAngle = degToRad(halfAngleDeg);
+        s.omega = omega;
+        rotates = rotates || omega > 0;
+        start = s.end;
+
+        Info<< "gravityMotion: program step " << k << " [" << s.start << ", "
+            << s.end << ") s, direction " << -s.axis << ", halfAngle "
+            << halfAngleDeg << " deg, omega " << omega << " rad/s" << endl;
+    }
+
+    centrifugal_ = rotates && dict.getOrDefault<Switch>("centrifugal", true);
+    if (centrifugal_)
+    {
+        readCentrifugal(dict);
+    }
+    Info<< "gravityMotion: program of " << steps_.size() << " steps, "
+        << start << " s, |g| " << mag(g0_) << ", centrifugal "
+        << Switch(centrifugal_) << endl;
+}
+
+
 void Foam::gravityMotion::read(const dictionary& dict)
 {
     const word typeName(dict.get<word>("type"));
@@ -84,25 +230,7 @@ void Foam::gravityMotion::read(const dictionary& dict)
         }
 
         axis_ = unitVector(dict, "axis", vector(0, 1, 0));
-
-        // Default reference (0 0 1) reproduces Eq 35-37 for axis (0 1 0):
-        // e1 = z, e2 = y x z = x.
-        const vector defaultRef
-        (
-            mag(axis_ ^ vector(0, 0, 1)) > 1e-6
-          ? vector(0, 0, 1)
-          : vector(1, 0, 0)
-        );
-        const vector ref(dict.getOrDefault<vector>("referenceDirection", defaultRef));
-        e1_ = ref - (ref & axis_)*axis_;
-        if (mag(e1_) < 1e-6*max(mag(ref), SMALL))
-        {
-            FatalIOErrorInFunction(dict)
-                << "gravityMotion precessing: referenceDirection = " << ref
-                << " is parallel to axis = " << axis_ << exit(FatalIOError);
-        }
-        e1_ /= mag(e1_);
-        e2_ = axis_ ^ e1_;
+        coneBasis(dict, axis_, e1_, e2_);
 
         if (mag(g0_) > SMALL && ((g0_/mag(g0_)) & axis_) > -1 + 1e-6)
         {
@@ -115,44 +243,8 @@ void Foam::gravityMotion::read(const dictionary& dict)
         centrifugal_ = dict.getOrDefault<Switch>("centrifugal", true);
         if (centrifugal_)
         {
-            particlePhase_ = dict.get<word>("particlePhase");
-            if
-            (
-                particlePhase_ != fluid_.phase1().name()
-             && particlePhase_ != fluid_.phase2().name()
-            )
-            {
-                FatalIOErrorInFunction(dict)
-                    << "gravityMotion precessing: particlePhase = "
-                    << particlePhase_ << " is neither "
-                    << fluid_.phase1().name() << " nor "
-                    << fluid_.phase2().name() << exit(FatalIOError);
-            }
-            origin_ = dict.get<point>("origin");
+            readCentrifugal(dict);
             rotationAxis_ = unitVector(dict, "rotationAxis", axis_);
-
-            if (dict.getOrDefault<Switch>("writeCentrifugalSource", false))
-            {
-                centrifugalSourcePtr_.reset
-                (
-                    new volVectorField
-                    (
-                        IOobject
-                        (
-                            IOobject::groupName
-                            (
-                                "centrifugalSource", particlePhase_
-                            ),
-                            mesh_.time().timeName(),
-                            mesh_,
-                            IOobject::NO_READ,
-                            IOobject::AUTO_WRITE
-                        ),
-                        mesh_,
-                        dimensionedVector(dimDensity*dimAcceleration, Zero)
-                    )
-                );
-            }
         }
 
         Info<< "gravityMotion: precessing, halfAngle " << halfAngleDeg
@@ -166,11 +258,15 @@ void Foam::gravityMotion::read(const dictionary& dict)
         }
         Info<< endl;
     }
+    else if (typeName == "program")
+    {
+        readProgram(dict);
+    }
     else
     {
         FatalIOErrorInFunction(dict)
             << "gravityMotion: type = " << typeName
-            << " is unknown; valid: sinusoidal precessing"
+            << " is unknown; valid: sinusoidal precessing program"
             << exit(FatalIOError);
     }
 }
@@ -266,6 +362,16 @@ Foam::vector Foam::gravityMotion::gAt(const scalar t) const
                   + sin(halfAngle_)*(cos(omega_*t)*e1_ + sin(omega_*t)*e2_)
                 );
         }
+        case motionType::program:
+        {
+            const programStep& s = stepAt(t);
+            const scalar phase = s.omega*(t - s.start);
+            return mag(g0_)
+               *(
+                   -cos(s.halfAngle)*s.axis
+                  + sin(s.halfAngle)*(cos(phase)*s.e1 + sin(phase)*s.e2)
+                );
+        }
         default:
             return g0_;
     }
@@ -306,10 +412,13 @@ void Foam::gravityMotion::update()
 Foam::tmp<Foam::volVectorField>
 Foam::gravityMotion::centrifugalAcceleration() const
 {
-    const dimensionedVector W
-    (
-        "W", dimless/dimTime, omega_*rotationAxis_
-    );
+    vector W0(omega_*rotationAxis_);
+    if (type_ == motionType::program)
+    {
+        const programStep& s = stepAt(mesh_.time().value());
+        W0 = s.omega*s.axis;
+    }
+    const dimensionedVector W("W", dimless/dimTime, W0);
     const dimensionedVector r0("origin", dimLength, origin_);
 
     // Eq 38 without rho: -(W x (W x r)), r measured from the origin.
@@ -325,7 +434,7 @@ void Foam::gravityMotion::addCentrifugalSource
 {
     if
     (
-        type_ != motionType::precessing
+        (type_ != motionType::precessing && type_ != motionType::program)
      || !centrifugal_
      || phase.name() != particlePhase_
     )

@@ -23,6 +23,15 @@ Description
         particlePhase <name>; origin [m]; rotationAxis (default axis);
         writeCentrifugalSource on|off (default off): writes
         centrifugalSource.<particlePhase> [kg/m^2/s^2].
+    type program (a part's shake-and-tilt program, powderbench/part/program.py):
+        steps ( { duration [s] > 0; direction (gravity's direction, any length);
+                  halfAngle [deg] in [0, 90) (default 0); omega [rad/s] >= 0
+                  (default 0); referenceDirection (as precessing) } ... );
+        step k holds from the sum of the earlier durations; within it g is
+        |g0| direction (halfAngle 0) or the precessing cone about
+        axis = -direction with the step's own time t - t_k; after the last
+        step the last holds. centrifugal, particlePhase, origin as
+        precessing, with W = omega_k axis_k of the step in force.
     Details: openfoam/README.md.
 
 Usage
@@ -52,7 +61,16 @@ class gravityMotion
 {
 public:
 
-    enum class motionType { none, sinusoidal, precessing };
+    enum class motionType { none, sinusoidal, precessing, program };
+
+    //- One step of a program: [start, end) with its own cone
+    struct programStep
+    {
+        scalar start, end;
+        vector axis, e1, e2;    // unit; axis = -direction
+        scalar halfAngle;       // [rad]
+        scalar omega;           // [rad/s]
+    };
 
 private:
 
@@ -88,7 +106,28 @@ private:
     point origin_;
     autoPtr<volVectorField> centrifugalSourcePtr_;
 
+    // program
+    List<programStep> steps_;
+
     void read(const dictionary& dict);
+
+    //- The steps of type program
+    void readProgram(const dictionary& dict);
+
+    //- particlePhase, origin, writeCentrifugalSource (precessing, program)
+    void readCentrifugal(const dictionary& dict);
+
+    //- The program step in force at t (the last after the program ends)
+    const programStep& stepAt(const scalar t) const;
+
+    //- e1, e2 of a cone about unit axis n from a reference direction
+    static void coneBasis
+    (
+        const dictionary& dict,
+        const vector& n,
+        vector& e1,
+        vector& e2
+    );
 
     static vector unitVector
     (
@@ -119,7 +158,8 @@ public:
     //  No-op when inactive.
     void update();
 
-    //- Centrifugal acceleration -(W x (W x (r - origin))) at the cell centres
+    //- Centrifugal acceleration -(W x (W x (r - origin))) at the cell centres,
+    //  W = omega axis of the current time (of the step in force: program)
     tmp<volVectorField> centrifugalAcceleration() const;
 
     //- Subtract the centrifugal source alpha*rho*a_cf of Eq 38 from eqn

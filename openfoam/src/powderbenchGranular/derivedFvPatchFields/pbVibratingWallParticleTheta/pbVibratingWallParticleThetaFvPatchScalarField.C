@@ -75,6 +75,31 @@ Foam::pbVibratingWallParticleThetaFvPatchScalarField::vibrationEnergyFlux
 }
 
 
+Foam::scalar
+Foam::pbVibratingWallParticleThetaFvPatchScalarField::rmsWallVelocityAt
+(
+    const scalar t
+) const
+{
+    if (schedule_.empty())
+    {
+        return rmsWallVelocity(frequency_, amplitude_);
+    }
+    // A window owns [start, end); a time within a rounding of its end (the
+    // solver lands on it) belongs to what follows.
+    forAll(schedule_, k)
+    {
+        const FixedList<scalar, 4>& w = schedule_[k];
+        const scalar tol = 1e-9*max(mag(w[1]), 1.0);
+        if (t >= w[0] - tol && t < w[1] - tol)
+        {
+            return rmsWallVelocity(w[2], w[3]);
+        }
+    }
+    return 0;
+}
+
+
 bool Foam::pbVibratingWallParticleThetaFvPatchScalarField::readDissipation
 (
     const dictionary& dict,
@@ -135,6 +160,7 @@ pbVibratingWallParticleThetaFvPatchScalarField
     specularityCoefficient_(ptf.specularityCoefficient_),
     frequency_(ptf.frequency_),
     amplitude_(ptf.amplitude_),
+    schedule_(ptf.schedule_),
     consistentDissipation_(ptf.consistentDissipation_)
 {}
 
@@ -170,8 +196,29 @@ pbVibratingWallParticleThetaFvPatchScalarField
     (
         readWallCoefficient(dict, "amplitude", p, iF.name(), 0, true, GREAT)
     ),
+    schedule_
+    (
+        dict.getOrDefault<List<FixedList<scalar, 4>>>
+        (
+            "schedule", List<FixedList<scalar, 4>>()
+        )
+    ),
     consistentDissipation_(readDissipation(dict, p, iF.name()))
 {
+    forAll(schedule_, k)
+    {
+        const FixedList<scalar, 4>& w = schedule_[k];
+        // Written so that NaN is refused too
+        if (!(w[1] > w[0]) || !(w[2] >= 0) || !(w[3] >= 0))
+        {
+            FatalIOErrorInFunction(dict)
+                << "Keyword 'schedule' on patch " << p.name() << " of field "
+                << iF.name() << ": window " << k << " = " << w
+                << " needs end > start [s], frequency >= 0 [Hz] and"
+                << " amplitude >= 0 [m]" << exit(FatalIOError);
+        }
+    }
+
     refValue() = 0;
     refGrad() = 0;
     valueFraction() = 0;
@@ -194,6 +241,7 @@ pbVibratingWallParticleThetaFvPatchScalarField
     specularityCoefficient_(ptf.specularityCoefficient_),
     frequency_(ptf.frequency_),
     amplitude_(ptf.amplitude_),
+    schedule_(ptf.schedule_),
     consistentDissipation_(ptf.consistentDissipation_)
 {}
 
@@ -210,6 +258,7 @@ pbVibratingWallParticleThetaFvPatchScalarField
     specularityCoefficient_(ptf.specularityCoefficient_),
     frequency_(ptf.frequency_),
     amplitude_(ptf.amplitude_),
+    schedule_(ptf.schedule_),
     consistentDissipation_(ptf.consistentDissipation_)
 {}
 
@@ -285,7 +334,7 @@ void Foam::pbVibratingWallParticleThetaFvPatchScalarField::updateCoeffs()
     );
 
     // Vibration flux Q0 [W/m^2] and the gradient it imposes, Q0/kappa
-    const scalar Vrms = rmsWallVelocity(frequency_, amplitude_);
+    const scalar Vrms = rmsWallVelocityAt(db().time().value());
 
     const scalarField vibrationGrad
     (
@@ -360,6 +409,10 @@ void Foam::pbVibratingWallParticleThetaFvPatchScalarField::write
     os.writeEntry("specularityCoefficient", specularityCoefficient_);
     os.writeEntry("frequency", frequency_);
     os.writeEntry("amplitude", amplitude_);
+    if (!schedule_.empty())
+    {
+        os.writeEntry("schedule", schedule_);
+    }
     os.writeEntry
     (
         "dissipation",

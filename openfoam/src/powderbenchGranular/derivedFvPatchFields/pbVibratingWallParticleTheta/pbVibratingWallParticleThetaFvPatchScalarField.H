@@ -20,7 +20,10 @@ Description
     Entries (required): restitutionCoefficient e_w in [0, 1];
     specularityCoefficient phi in [0, 1]; frequency [Hz] >= 0;
     amplitude [m] >= 0. Optional: dissipation consistent (default: K with
-    rho_p) | stock (v1912's K without rho_p).
+    rho_p) | stock (v1912's K without rho_p); schedule ((start end frequency
+    amplitude) ...) [s s Hz m]: the wall vibrates only within the windows
+    [start, end), at each window's own frequency and amplitude, and is still
+    outside them (frequency and amplitude then are unused; a part's program).
     Derivation, dimensions and measured behaviour: openfoam/README.md.
 
 Usage
@@ -67,6 +70,9 @@ class pbVibratingWallParticleThetaFvPatchScalarField
         //- Vibration amplitude [m]
         scalar amplitude_;
 
+        //- Optional windows (start end frequency amplitude) [s s Hz m]
+        List<FixedList<scalar, 4>> schedule_;
+
         //- true: rho_p in the Johnson-Jackson coefficients (dimensionally
         //  consistent with OpenFOAM's dynamic kappa); false: stock v1912
         bool consistentDissipation_;
@@ -93,6 +99,9 @@ public:
 
         //- RMS wall velocity, paper Eq 30: a omega/sqrt(2), omega = 2 pi f
         static scalar rmsWallVelocity(scalar frequency, scalar amplitude);
+
+        //- V_rms of this wall at time t (its schedule's window, if any)
+        scalar rmsWallVelocityAt(scalar t) const;
 
         //- Vibration energy flux into the bed [W/m^2], paper Eq 29
         static tmp<scalarField> vibrationEnergyFlux
