@@ -507,6 +507,41 @@ def cmd_part_mesh(args: argparse.Namespace) -> int:
     return 0 if m["ok"] else 1
 
 
+def cmd_part(args: argparse.Namespace) -> int:
+    """A part drained under a program (or the search's programs): reports/part-<name>.html."""
+    from .part import report, run as part_run
+    from .part.program import load_program
+    from .part.search import search_programs
+    from .part.surface import PartRefusal
+    from .scenes.errors import SceneError
+    try:
+        if args.search:
+            runs = search_programs(args.part, args.units, args.outlet, args.powder, args.level)
+        elif args.program:
+            program = load_program(args.program)
+            runs = [part_run.run_part(args.part, args.units, args.outlet, args.powder,
+                                      program, args.level, force=args.force)]
+        else:
+            _complain("REFUSED give --program PROGRAM.toml (parts/programs/ has examples) or --search")
+            return 2
+    except (PartRefusal, SceneError) as err:
+        _complain(f"REFUSED {err}")
+        return 2
+    except KeyboardInterrupt:
+        _complain("interrupted: the run resumes from its newest write when run again")
+        return 130
+    for r in runs:
+        left = r.fraction_left
+        empty = r.time_to_empty_s
+        print(f"{r.record.extra['program']['name']}: {r.record.status}, {100 * left:.3g}% of the fill "
+              f"left at {r.record.simulated_s:.3g} s, "
+              + (f"empty (1%) at {empty:.3g} s" if empty is not None else "not empty (1%)")
+              + f", {r.record.cpu_s / 60:.2f} CPU-min")
+    path = report.write_report(runs)
+    print(f"wrote {path}")
+    return 0 if all(r.record.status == "complete" for r in runs) else 1
+
+
 def cmd_view(args: argparse.Namespace) -> int:
     """The ParaView command that opens a run (both engines' runs of a scene side by side
     when --engine is not given)."""
@@ -828,6 +863,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--level", default="smoke", help="cell size: smoke 0.5 mm, standard 0.25 mm, "
                                                       "fine 0.125 mm")
     p.set_defaults(func=cmd_part_mesh)
+    p = sub.add_parser("part", help="an AM part drained by the continuum under a shake-and-tilt "
+                                     "program (or --search over a stated design): "
+                                     "reports/part-<name>.html")
+    p.add_argument("part", help="the STL of the cavity's surface (ASCII solids by name, or binary)")
+    p.add_argument("--units", choices=["mm", "m"], default="mm", help="the STL's length unit")
+    p.add_argument("--outlet", default="outlet",
+                   help="the drain opening: a solid's name, or a box x0,y0,z0,x1,y1,z1 in --units")
+    p.add_argument("--powder", default="in625", help="in625 or alsi10mg (the Hall scenes' powders)")
+    p.add_argument("--program", help="a program file (TOML; parts/programs/ has examples)")
+    p.add_argument("--search", action="store_true",
+                   help="run the search's programs (orientation x vibration x precession) and rank them")
+    p.add_argument("--level", default="smoke", help="cell size: smoke 0.5 mm, standard 0.25 mm, "
+                                                      "fine 0.125 mm")
+    p.add_argument("--force", action="store_true", help="run again even if a current run exists")
+    p.set_defaults(func=cmd_part)
     p = sub.add_parser("view", help="print the ParaView command that opens a run's fields "
                                      "(continuum case.foam, DEM particle frames and walls)")
     p.add_argument("scene")

@@ -4,6 +4,7 @@ figures and checkMesh's quality) and case.foam for ParaView. Every refusal comes
 any OpenFOAM utility runs."""
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 
@@ -35,13 +36,29 @@ def check_and_mesh(stl: Path, units: str, outlet: str, level: str, root: Path = 
     part = load_part(stl, units, parse_outlet(outlet))
     thin = check_thickness(part, level, cell, PART_LEVELS_M)
     out = mesh_dir(part.name, level, root)
+    digest = hashlib.sha256(Path(stl).read_bytes() + f"{units} {outlet}".encode()).hexdigest()[:16]
+    done = _meshed(out, digest)
+    if done:
+        return done
     quality = mesh_part(out, part, cell)
     (out / "case.foam").touch()
     lo, hi = part.bounds_m()
-    record = {"part": str(stl), "units": units, "outlet": part.outlet, "level": level,
+    record = {"part": str(stl), "stl_sha256": digest, "units": units, "outlet": part.outlet, "level": level,
               "cell_size_m": cell, "bounds_m": [lo.tolist(), hi.tolist()],
               "volume_m3": part.volume_m3(), "thinnest_m": thin,
               "cells_across_thinnest": thin / cell, "mesh": quality.as_dict()}
     (out / "mesh.json").write_text(json.dumps(record, indent=1) + "\n")
+    record["directory"] = str(out)
+    return record
+
+
+def _meshed(out: Path, digest: str) -> dict | None:
+    """The record of a mesh already made from the same STL, units and outlet."""
+    try:
+        record = json.loads((out / "mesh.json").read_text())
+    except (FileNotFoundError, ValueError):
+        return None
+    if record.get("stl_sha256") != digest or not (out / "constant" / "polyMesh" / "owner").exists():
+        return None
     record["directory"] = str(out)
     return record

@@ -1,0 +1,134 @@
+"""reports/part-<name>.{html,md}: a part's programs ranked by what they leave, their
+mass-time curves, the trapped-powder map of each (PNG here, VTK in its run directory),
+the trapped pockets, the models that ran and why, the cost, and the model's known limits."""
+from __future__ import annotations
+
+import html
+import shutil
+from pathlib import Path
+
+import pandas as pd
+
+from ..paths import REPORTS, shown
+from ..reporting import (html_gallery, html_page_start, html_table, markdown_figures,
+                         markdown_table, pyplot)
+from .search import rank
+
+LIMITS = [
+    "The continuum has no mechanism that arrests a non-cohesive powder that is not vibrated: "
+    "kinetic theory with a frictional closure drains it like a dense liquid wherever gravity "
+    "has a path to the outlet, so a program without vibration can look better than it is.",
+    "What a program leaves is the continuum's solids fraction above 0.1 at the program's end; "
+    "a DEM cross-check of the best and the worst program (not built yet) is what to trust "
+    "where they disagree.",
+    "The walls' vibration enters as the granular heat flux of Eq 28-30 only: the walls do not "
+    "move, so vibration heats the powder and packs nothing.",
+    "The smoke level resolves a channel by 3 cells across; its numbers rank programs, they do "
+    "not converge a residual.",
+]
+
+
+def _pct(x: float) -> str:
+    return f"{100 * x:.3g}%"
+
+
+def ranking_table(runs) -> pd.DataFrame:
+    rows = []
+    for i, r in enumerate(rank(runs), start=1):
+        t = r.record.extra.get("trapped") or {}
+        empty = r.time_to_empty_s
+        rows.append({
+            "rank": i, "program": r.record.extra["program"]["name"], "status": r.record.status,
+            "end_s": f"{r.record.simulated_s:.3g}",
+            "fill left": _pct(r.fraction_left),
+            "time to 1% (s)": f"{empty:.3g}" if empty is not None else "not reached",
+            "trapped cells": f"{t.get('trapped_cells', '-')} of {t.get('cells', '-')}",
+            "pockets": t.get("pocket_count", "-"),
+            "mass balance": f"{r.record.mass_balance_error:.1e}" if r.record.mass_balance_error is not None else "-",
+            "CPU min": f"{r.record.cpu_s / 60:.2f}"})
+    return pd.DataFrame(rows)
+
+
+def pockets_table(run) -> pd.DataFrame:
+    t = run.record.extra.get("trapped") or {}
+    return pd.DataFrame([{
+        "pocket": i, "cells": p["cells"], "mass (mg)": f"{1e6 * p['mass_kg']:.3g}",
+        "centre (mm)": ", ".join(f"{1e3 * c:.2f}" for c in p["centre_m"]),
+        "spans (mm)": " to ".join("(" + ", ".join(f"{1e3 * c:.2f}" for c in p[k]) + ")"
+                                  for k in ("lowest_m", "highest_m"))}
+        for i, p in enumerate(t.get("pockets", []), start=1)])
+
+
+def models_table(run) -> pd.DataFrame:
+    return pd.DataFrame([{"model": c["name"], "active": "yes" if c["active"] else "no",
+                          "what": c["detail"], "why": c["reason"]} for c in run.record.models])
+
+
+def mass_figure(runs, png: Path) -> Path:
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for r in rank(runs):
+        ax.plot(r.series.t_s, 100 * r.series.mass_left_fraction_1,
+                label=r.record.extra["program"]["name"])
+    ax.axhline(1.0, color="0.5", ls=":", lw=1)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("fill left in the part (%)")
+    ax.set_ylim(0, 105)
+    ax.legend(fontsize=7.5)
+    fig.tight_layout()
+    fig.savefig(png)
+    plt.close(fig)
+    return png
+
+
+def write_report(runs, out: Path = REPORTS) -> Path:
+    ordered = rank(runs)
+    name = ordered[0].record.scene           # part-<name>
+    figs = out / "figures" / name
+    figs.mkdir(parents=True, exist_ok=True)
+    figures = [("fill left against time", mass_figure(runs, figs / "mass.png"))]
+    for i, r in enumerate(ordered, start=1):
+        t = r.record.extra.get("trapped")
+        if t:
+            target = figs / f"trapped_{i}.png"
+            shutil.copyfile(r.directory / t["png"], target)
+            figures.append((f"{i}. {r.record.extra['program']['name']}: where the powder stays", target))
+    best, worst = ordered[0], ordered[-1]
+    mesh = best.record.extra["mesh"]
+    cpu_min = sum(r.record.cpu_s for r in runs) / 60
+    lead = (f"{len(runs)} program(s) on {name.removeprefix('part-')} at {best.record.level} "
+            f"({mesh['cells']} cells, checkMesh {'OK' if mesh['ok'] else 'FAILED'}); "
+            f"{best.record.extra['powder']} at a solids fraction of "
+            f"{best.record.extra['as_printed_solids_fraction']:g} (as printed), "
+            f"{1e6 * best.record.extra['initial_mass_kg']:.4g} mg; {cpu_min:.1f} CPU-min in all.")
+    if len(runs) > 1:
+        lead += (f" Best: '{best.record.extra['program']['name']}' leaves {_pct(best.fraction_left)}; "
+                 f"worst: '{worst.record.extra['program']['name']}' leaves {_pct(worst.fraction_left)}.")
+    ranking, models = ranking_table(runs), models_table(best)
+    pockets = pockets_table(best)
+    md = [f"# powderbench part: {name}", "", lead, "", "## Programs, best first", "",
+          markdown_table(ranking), "", "## Trapped pockets of the best program", ""]
+    md += [markdown_table(pockets) if len(pockets) else "none above alpha 0.1", "",
+           "## Models", "", markdown_table(models), "", "## Known limits", ""]
+    md += [f"- {x}" for x in LIMITS] + ["", "## Figures", ""]
+    md += markdown_figures(figures, f"figures/{name}")
+    md += [f"VTK of each map (ParaView): the `case/VTK/` folder of each run under "
+           f"results/{name}/continuum/{best.record.level}/."]
+    md_path = out / f"{name}.md"
+    md_path.write_text("\n".join(md) + "\n")
+    h = html_page_start(f"powderbench {name}", f"powderbench part: {name}",
+                        f"{best.record.commit[:10]} {best.record.ended_utc}", lead)
+    h.append("<h2>Programs, best first</h2>")
+    h.append(html_table(ranking, "ranked by the share of the fill left at the end"))
+    h.append("<h2>Trapped pockets of the best program</h2>")
+    h.append(html_table(pockets, "cells above alpha 0.1 joined by shared faces") if len(pockets)
+             else "<p>none above alpha 0.1</p>")
+    h.append(html_gallery(figures))
+    h.append("<h2>Models</h2>" + html_table(models, "what ran and why"))
+    h.append("<h2>Known limits</h2><ul>" + "".join(f"<li>{html.escape(x)}</li>" for x in LIMITS)
+             + "</ul>")
+    h.append(f"<p>VTK of each map: results/{html.escape(name)}/continuum/"
+             f"{html.escape(best.record.level)}/&lt;program&gt;/case/VTK/</p></body></html>")
+    html_path = out / f"{name}.html"
+    html_path.write_text("\n".join(h) + "\n")
+    return Path(shown(html_path))

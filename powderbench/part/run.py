@@ -1,0 +1,166 @@
+"""`powderbench part PART.stl --program P.toml`: the part's cavity meshed (check.py), filled
+at the as-printed packing and drained by the continuum under the program, into
+results/part-<name>/continuum/<level>/<program>/ with run.json (provenance, cost, mesh
+quality), timeseries.csv (the mass left, Eq 24 over the cavity) and the trapped-powder
+map of the last fields (trapped.py). A run whose inputs and code are unchanged is reused;
+an interrupted one resumes from its newest write."""
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+import shutil
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from ..continuum import outputs
+from ..continuum.foam import fatal_message, solver_version
+from ..continuum.runner import code_hash, run_solver
+from ..paths import RESULTS
+from ..runs import supervise
+from ..runs.record import RunRecord, children_cpu_s, write_timeseries
+from ..scenes.loading import scene_hash
+from .case import centroid_m, part_spec, write_part_case
+from .check import check_and_mesh
+from .powders import powder_scene
+from .program import Program, check_walls
+from .trapped import TRAPPED_ALPHA, trapped_map
+
+#: Eq 40's threshold: the part counts as empty at 1% of its fill
+EMPTY_FRACTION = 0.01
+
+
+@dataclass
+class PartRun:
+    record: RunRecord
+    directory: Path
+    series: pd.DataFrame      # t_s, mass_in_domain_kg, mass_out_kg, mass_left_fraction_1
+
+    @property
+    def fraction_left(self) -> float:
+        return float(self.series.mass_left_fraction_1.iloc[-1]) if len(self.series) else float("nan")
+
+    @property
+    def time_to_empty_s(self) -> float | None:
+        """First time 1% of the fill is left, None where the program ends first."""
+        hit = self.series[self.series.mass_left_fraction_1 <= EMPTY_FRACTION]
+        return float(hit.t_s.iloc[0]) if len(hit) else None
+
+
+def program_slug(program: Program) -> str:
+    """A directory name from the program's name and a hash of its steps (two programs of
+    one name but other steps never share a run)."""
+    stem = re.sub(r"[^a-z0-9]+", "_", program.name.lower()).strip("_")[:40] or "program"
+    digest = hashlib.sha256(program.model_dump_json().encode()).hexdigest()[:8]
+    return f"{stem}-{digest}"
+
+
+def run_dir(part: str, level: str, program: Program, root: Path = RESULTS) -> Path:
+    return root / f"part-{part}" / "continuum" / level / program_slug(program)
+
+
+def inputs_hash(mesh: dict, powder_hash: str, program: Program) -> str:
+    payload = json.dumps({"mesh": mesh["mesh"], "volume_m3": mesh["volume_m3"],
+                          "outlet": mesh["outlet"], "powder": powder_hash,
+                          "program": program.model_dump()}, sort_keys=True, default=str)
+    return hashlib.sha256(payload.encode()).hexdigest()[:16]
+
+
+def run_part(stl: Path, units: str, outlet: str, powder: str, program: Program, level: str,
+             root: Path = RESULTS, force: bool = False) -> PartRun:
+    """Mesh (refusals first), write, run or reuse, and measure one program on the part."""
+    scene = powder_scene(powder)                 # refused by name before any compute
+    mesh = check_and_mesh(stl, units, outlet, level, root)
+    patches = list(mesh["mesh"]["patches"])
+    check_walls(program, patches, mesh["outlet"])
+    name = Path(mesh["directory"]).parent.parent.name.removeprefix("part-")
+    spec = part_spec(name, scene, program, patches, mesh["outlet"], mesh["cell_size_m"],
+                     mesh["mesh"]["volume_m3"])
+    out = run_dir(name, level, program, root)
+    out.mkdir(parents=True, exist_ok=True)
+    key = inputs_hash(mesh, scene_hash(scene), program)
+    with supervise.run_lock(out):
+        previous = _previous(out)
+        if (previous and previous.complete and not force and previous.scene_hash == key
+                and previous.code_hash == code_hash()):
+            return PartRun(previous, out, _series(out / "case", spec))
+        return _run(out, spec, mesh, key, Path(mesh["directory"]), previous)
+
+
+def _previous(out: Path) -> RunRecord | None:
+    try:
+        return RunRecord.read(out)
+    except (FileNotFoundError, ValueError, TypeError):
+        return None
+
+
+def _run(out: Path, spec, mesh: dict, key: str, mesh_case: Path,
+         previous: RunRecord | None) -> PartRun:
+    case = out / "case"
+    resumable = (previous is not None and previous.scene_hash == key
+                 and previous.code_hash == code_hash() and not previous.complete)
+    if not resumable and case.exists():
+        shutil.rmtree(case)
+    case.mkdir(parents=True, exist_ok=True)
+    write_part_case(case, spec, mesh_case, centroid_m(mesh["bounds_m"]))
+    record = previous if resumable else RunRecord(
+        scene=f"part-{spec.name}", scene_hash=key, engine="continuum",
+        engine_version=solver_version(), level=mesh["level"],
+        code_hash=code_hash(), variant=out.name, cells=mesh["mesh"]["cells"],
+        target_simulated_s=spec.end_time_s, models=spec.selection.to_dict()["choices"],
+        extra={"mesh": mesh["mesh"], "program": spec.program.model_dump(),
+               "powder": spec.scene.powder.name,
+               "as_printed_solids_fraction": spec.scene.fill.solids_fraction,
+               "initial_mass_kg": spec.initial_mass_kg})
+    record.status = "running"
+    record.write(out)
+    restart = outputs.latest_time(case)
+    if restart > 0:
+        outputs.discard_from(case, restart)
+    cpu0, wall0 = children_cpu_s(), time.monotonic()
+    status, message, steps = "failed", "", 0
+    try:
+        with supervise.sigterm_interrupts():
+            code, log, steps, peak = run_solver(case, spec, 1, f"part-{spec.name}/{out.name}")
+        record.peak_memory_MiB = max(record.peak_memory_MiB, peak)
+        drained = "drained condition satisfied" in log
+        if code == 0:
+            status = "complete"
+            message = "drained to 1% of the fill" if drained else "the program ran to its end"
+        else:
+            message = fatal_message(log)
+    except KeyboardInterrupt:
+        status, message = "interrupted", "stopped before the program's end; resumes from its newest write"
+    series = _series(case, spec)
+    record.status, record.message = status, message
+    record.steps += steps
+    record.cpu_s += children_cpu_s() - cpu0
+    record.wall_s += time.monotonic() - wall0
+    record.simulated_s = float(series.t_s.iloc[-1]) if len(series) else 0.0
+    if len(series):
+        last = series.iloc[-1]
+        record.mass_balance_error = abs(last.mass_in_domain_kg + last.mass_out_kg
+                                        - spec.initial_mass_kg) / spec.initial_mass_kg
+        write_timeseries(out, series)
+    if status == "complete":
+        trapped = trapped_map(case, out, spec.scene.powder.solid_density_kg_m3)
+        record.extra["trapped"] = trapped
+    record.write(out)
+    if status == "interrupted":
+        raise KeyboardInterrupt
+    return PartRun(record, out, series)
+
+
+def _series(case: Path, spec) -> pd.DataFrame:
+    """Mass left in the cavity (Eq 24) and through the outlet, every step."""
+    balance = outputs.mass_balance(case, spec.scene.powder.solid_density_kg_m3, 1.0,
+                                   spec.open_patches, spec.initial_mass_kg)
+    frame = balance.frame[["t_s", "mass_in_domain_kg", "mass_out_kg"]].copy()
+    frame["mass_left_fraction_1"] = frame.mass_in_domain_kg / spec.initial_mass_kg
+    return outputs.downsample(frame)
+
+
+__all__ = ["PartRun", "run_part", "run_dir", "program_slug", "EMPTY_FRACTION", "TRAPPED_ALPHA"]
