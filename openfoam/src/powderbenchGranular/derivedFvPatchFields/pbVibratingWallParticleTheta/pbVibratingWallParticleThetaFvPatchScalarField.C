@@ -411,7 +411,19 @@ void Foam::pbVibratingWallParticleThetaFvPatchScalarField::write
     os.writeEntry("amplitude", amplitude_);
     if (!schedule_.empty())
     {
-        os.writeEntry("schedule", schedule_);
+        // Always ASCII: a binary list in a dictionary entry has no compound
+        // type to read it back by, and a restart must read the schedule.
+        const IOstream::streamFormat fmt = os.format(IOstream::ASCII);
+        os.writeKeyword("schedule") << token::BEGIN_LIST;
+        forAll(schedule_, k)
+        {
+            const FixedList<scalar, 4>& w = schedule_[k];
+            os  << token::BEGIN_LIST << w[0] << token::SPACE << w[1]
+                << token::SPACE << w[2] << token::SPACE << w[3]
+                << token::END_LIST;
+        }
+        os  << token::END_LIST << token::END_STATEMENT << nl;
+        os.format(fmt);
     }
     os.writeEntry
     (
