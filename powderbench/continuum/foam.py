@@ -44,9 +44,16 @@ def fatal_message(log: str, context_lines: int = 12) -> str:
     m = re.search(r"--> FOAM FATAL (IO )?ERROR.*", log, flags=re.S)
     if m:
         return "\n".join(m.group(0).strip().splitlines()[:context_lines])
-    fpe = re.search(r"Floating point exception.*", log, flags=re.S)
+    # not the start-up banner's "Floating point exception trapping enabled"
+    fpe = re.search(r"Floating point exception(?! trapping).*", log, flags=re.S)
     if fpe:
         return "\n".join(fpe.group(0).strip().splitlines()[:context_lines])
+    stack = re.search(r"^#0 .*", log, flags=re.S | re.M)
+    if stack and "sigFpe" in stack.group(0):
+        times = re.findall(r"^Time = (\S+)", log, flags=re.M)
+        at = f" at t = {times[-1]} s" if times else ""
+        return "\n".join([f"floating point exception (SIGFPE){at}; the solver's stack:"]
+                         + stack.group(0).strip().splitlines()[:context_lines])
     return "\n".join(log.strip().splitlines()[-context_lines:])
 
 

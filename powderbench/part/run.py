@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
+from foamlib import FoamFile
 
 from ..continuum import outputs
 from ..continuum.foam import fatal_message, solver_version
@@ -31,6 +32,9 @@ from .trapped import TRAPPED_ALPHA, trapped_map
 
 #: Eq 40's threshold: the part counts as empty at 1% of its fill
 EMPTY_FRACTION = 0.01
+#: the start-up of every part run, and its time-step cap (_solve says why)
+STARTUP_S = 0.01
+STARTUP_MAX_DT_S = 2e-5
 
 
 @dataclass
@@ -124,7 +128,7 @@ def _run(out: Path, spec, mesh: dict, key: str, mesh_case: Path,
     status, message, steps = "failed", "", 0
     try:
         with supervise.sigterm_interrupts():
-            code, log, steps, peak = run_solver(case, spec, 1, f"part-{spec.name}/{out.name}")
+            code, log, steps, peak = _solve(case, spec, f"part-{spec.name}/{out.name}")
         record.peak_memory_MiB = max(record.peak_memory_MiB, peak)
         drained = "drained condition satisfied" in log
         if code == 0:
@@ -152,6 +156,32 @@ def _run(out: Path, spec, mesh: dict, key: str, mesh_case: Path,
     if status == "interrupted":
         raise KeyboardInterrupt
     return PartRun(record, out, series)
+
+
+def _solve(case: Path, spec, label: str) -> tuple[int, str, int, float]:
+    """The solver over the program, its first STARTUP_S under a time step of at most
+    STARTUP_MAX_DT_S (a separate solver run ending with a write, then the rest resumed
+    from it): started from rest at the as-printed packing with its walls vibrated, the
+    U-bend blew up at t = 3.2e-4 s once the step grew past about 5e-5 s, and ran on at
+    the Courant-limited 7.5e-5 s after 0.01 s at 2e-5 s."""
+    steps = 0
+    peak = 0.0
+    if outputs.latest_time(case) < STARTUP_S - 1e-12 and spec.end_time_s > STARTUP_S:
+        with FoamFile(case / "system" / "controlDict") as control:
+            normal = {k: control[k] for k in ("endTime", "maxDeltaT", "writeInterval")}
+            control["endTime"] = STARTUP_S
+            control["maxDeltaT"] = min(normal["maxDeltaT"], STARTUP_MAX_DT_S)
+            control["writeInterval"] = STARTUP_S
+        try:
+            code, log, steps, peak = run_solver(case, spec, 1, label)
+        finally:
+            with FoamFile(case / "system" / "controlDict") as control:
+                for k, v in normal.items():
+                    control[k] = v
+        if code != 0 or "drained condition satisfied" in log:
+            return code, log, steps, peak
+    code, log, more, peak2 = run_solver(case, spec, 1, label)
+    return code, log, steps + more, max(peak, peak2)
 
 
 def _series(case: Path, spec) -> pd.DataFrame:

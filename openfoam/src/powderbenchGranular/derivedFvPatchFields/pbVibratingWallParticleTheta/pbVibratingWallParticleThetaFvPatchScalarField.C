@@ -89,7 +89,7 @@ Foam::pbVibratingWallParticleThetaFvPatchScalarField::rmsWallVelocityAt
     // solver lands on it) belongs to what follows.
     forAll(schedule_, k)
     {
-        const FixedList<scalar, 4>& w = schedule_[k];
+        const scalarList& w = schedule_[k];
         const scalar tol = 1e-9*max(mag(w[1]), 1.0);
         if (t >= w[0] - tol && t < w[1] - tol)
         {
@@ -198,24 +198,25 @@ pbVibratingWallParticleThetaFvPatchScalarField
     ),
     schedule_
     (
-        dict.getOrDefault<List<FixedList<scalar, 4>>>
+        dict.getOrDefault<List<scalarList>>
         (
-            "schedule", List<FixedList<scalar, 4>>()
+            "schedule", List<scalarList>()
         )
     ),
     consistentDissipation_(readDissipation(dict, p, iF.name()))
 {
     forAll(schedule_, k)
     {
-        const FixedList<scalar, 4>& w = schedule_[k];
+        const scalarList& w = schedule_[k];
         // Written so that NaN is refused too
-        if (!(w[1] > w[0]) || !(w[2] >= 0) || !(w[3] >= 0))
+        if (w.size() != 4 || !(w[1] > w[0]) || !(w[2] >= 0) || !(w[3] >= 0))
         {
             FatalIOErrorInFunction(dict)
                 << "Keyword 'schedule' on patch " << p.name() << " of field "
                 << iF.name() << ": window " << k << " = " << w
-                << " needs end > start [s], frequency >= 0 [Hz] and"
-                << " amplitude >= 0 [m]" << exit(FatalIOError);
+                << " needs (start end frequency amplitude) with end > start [s],"
+                << " frequency >= 0 [Hz] and amplitude >= 0 [m]"
+                << exit(FatalIOError);
         }
     }
 
@@ -411,13 +412,14 @@ void Foam::pbVibratingWallParticleThetaFvPatchScalarField::write
     os.writeEntry("amplitude", amplitude_);
     if (!schedule_.empty())
     {
-        // Always ASCII: a binary list in a dictionary entry has no compound
-        // type to read it back by, and a restart must read the schedule.
+        // Always ASCII and without size prefixes: in a binary-format file a
+        // sized or fixed-size list would be read back as raw bytes, and a
+        // restart must read the schedule (v1912's ITstream has no readRaw).
         const IOstream::streamFormat fmt = os.format(IOstream::ASCII);
         os.writeKeyword("schedule") << token::BEGIN_LIST;
         forAll(schedule_, k)
         {
-            const FixedList<scalar, 4>& w = schedule_[k];
+            const scalarList& w = schedule_[k];
             os  << token::BEGIN_LIST << w[0] << token::SPACE << w[1]
                 << token::SPACE << w[2] << token::SPACE << w[3]
                 << token::END_LIST;

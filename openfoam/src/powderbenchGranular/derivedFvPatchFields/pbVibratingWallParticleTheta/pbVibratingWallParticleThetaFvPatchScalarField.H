@@ -71,7 +71,7 @@ class pbVibratingWallParticleThetaFvPatchScalarField
         scalar amplitude_;
 
         //- Optional windows (start end frequency amplitude) [s s Hz m]
-        List<FixedList<scalar, 4>> schedule_;
+        List<scalarList> schedule_;
 
         //- true: rho_p in the Johnson-Jackson coefficients (dimensionally
         //  consistent with OpenFOAM's dynamic kappa); false: stock v1912
