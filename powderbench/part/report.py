@@ -15,14 +15,18 @@ from ..reporting import (html_gallery, html_page_start, html_table, markdown_fig
 from .search import rank
 
 LIMITS = [
-    "The continuum has no mechanism that arrests a non-cohesive powder that is not vibrated: "
-    "kinetic theory with a frictional closure drains it like a dense liquid wherever gravity "
-    "has a path to the outlet, so a program without vibration can look better than it is.",
+    "Without vibration the powder in a channel a few mm wide drains as a Newtonian liquid whose "
+    "kinematic viscosity is the frictional closure's cap, maxNut = 0.1 m2/s: the outflow scales "
+    "as 1/maxNut and is 0.9 times a liquid's g w^2 / (28.45 nu) in a square duct "
+    "(scripts/part-maxnut-probe.py on the U-bend: 7.0e-7, 7.0e-6 and 6.9e-5 m/s at maxNut 1, "
+    "0.1 and 0.01). What an unvibrated program leaves is that regularisation's, not the "
+    "powder's: the continuum has no mechanism that arrests a non-cohesive powder (no arching) "
+    "nor a rate it would pour at through a few mm, so rank unvibrated programs by neither.",
     "What a program leaves is the continuum's solids fraction above 0.1 at the program's end; "
     "a DEM cross-check of the best and the worst program (not built yet) is what to trust "
     "where they disagree.",
     "The walls' vibration enters as the granular heat flux of Eq 28-30 only: the walls do not "
-    "move, so vibration heats the powder and packs nothing.",
+    "move, so vibration heats and dilates the powder and packs none of it.",
     "The smoke level resolves a channel by 3 cells across; its numbers rank programs, they do "
     "not converge a residual.",
 ]
