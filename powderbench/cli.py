@@ -1,4 +1,4 @@
-"""The powderbench command line: `powderbench validate|explain|run|compare|report|archive|stress|sweep|tradeoff|closures|orifice|crossover|duct-study|scaling|seeds|view|bench-overhead|bench-closure|calibrate-c0|dem-check|doctor ...`."""
+"""The powderbench command line: `powderbench validate|explain|run|compare|report|archive|stress|sweep|tradeoff|closures|orifice|crossover|duct-study|part-mesh|part|scaling|seeds|view|bench-overhead|bench-closure|calibrate-c0|dem-check|doctor ...`."""
 from __future__ import annotations
 
 import argparse

@@ -16,9 +16,9 @@ from foamlib import FoamFieldFile
 
 from ..continuum.case import (FV_SCHEMES, LIBRARY, CaseSpec, _write, fv_solution,
                               write_constant, write_drain_stop, write_fields)
-from ..scenes.schema import ContinuumLevel, Level, Operations, Scene
+from ..scenes.schema import ContinuumLevel, Level, Operations, Scene, Vibration
 from ..scenes.selection import ModelSelection, select_models
-from .program import Program
+from .program import Program, StepVibration
 
 G_M_S2 = 9.81
 #: fields written per step of the program at least (the trapped map needs the last)
@@ -66,9 +66,19 @@ class PartCaseSpec(CaseSpec):
 
 
 def part_scene(powder_scene: Scene, program: Program) -> Scene:
-    """The powder's scene with the program's duration: what the selection and the writers
-    read (powder, gas, walls, fill) is the powder's, what moves is the program's."""
-    ops = Operations(gravity_m_s2=(0.0, -G_M_S2, 0.0), run_time_s=program.duration_s)
+    """The powder's scene with the program's duration and vibrations: what the selection
+    and the writers read (powder, gas, walls, fill) is the powder's, what moves is the
+    program's. One closure serves the whole run, so a wall vibrated in any step counts as
+    vibrated, at its highest frequency (the scenes' friction rule, selection.py)."""
+    fastest: dict[str, StepVibration] = {}
+    for s in program.step:
+        for w in (s.vibration.walls if s.vibration else ()):
+            if w not in fastest or s.vibration.frequency_Hz > fastest[w].frequency_Hz:
+                fastest[w] = s.vibration
+    vibration = tuple(Vibration(wall=w, frequency_Hz=v.frequency_Hz, amplitude_m=v.amplitude_m)
+                      for w, v in fastest.items())
+    ops = Operations(gravity_m_s2=(0.0, -G_M_S2, 0.0), run_time_s=program.duration_s,
+                     vibration=vibration)
     return powder_scene.model_copy(update={"operations": ops})
 
 

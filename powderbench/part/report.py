@@ -33,7 +33,7 @@ LIMITS = [
 
 
 def _pct(x: float) -> str:
-    return f"{100 * x:.3g}%"
+    return f"{100 * x:.4g}%"
 
 
 def ranking_table(runs) -> pd.DataFrame:

@@ -58,6 +58,12 @@ def test_the_part_spec_names_its_walls_mass_and_models():
     assert "steps [1] precess" in choices["program_gravity"].reason
     # IN625 at 34 um is Geldart B in the Hall scene's own selection: no cohesion
     assert not choices["cohesion"].active
+    # vibrated in some step, a fine powder gets the scenes' Srivastava-Sundaresan friction
+    assert choices["friction"].key == "SrivastavaSundaresan"
+    assert "vibrated fine powder" in choices["friction"].reason
+    still = parse_program({"name": "still", "step": [{"duration_s": 1, "gravity_direction": [0, 1, 0]}]})
+    calm = part_spec("box", powder_scene("in625"), still, ["walls", "outlet"], "outlet", 5e-4, 5e-8)
+    assert next(c for c in calm.selection.choices if c.name == "friction").key == "JohnsonJacksonSchaeffer"
     assert not any(c.engine == "dem" for c in spec.selection.choices)
 
 
