@@ -509,14 +509,19 @@ def cmd_part_mesh(args: argparse.Namespace) -> int:
 
 def cmd_part(args: argparse.Namespace) -> int:
     """A part drained under a program (or the search's programs): reports/part-<name>.html."""
-    from .part import report, run as part_run
+    from .part import report, run as part_run, search
     from .part.program import load_program
-    from .part.search import search_programs
     from .part.surface import PartRefusal
     from .scenes.errors import SceneError
     try:
-        if args.search:
-            runs = search_programs(args.part, args.units, args.outlet, args.powder, args.level)
+        if args.search and args.executor == "slurm":
+            return _part_search_on_slurm(args)
+        if args.search and args.report_only:
+            runs = search.searched_runs(args.part, args.units, args.outlet, args.level,
+                                        args.search_seconds)
+        elif args.search:
+            runs = search.search_programs(args.part, args.units, args.outlet, args.powder,
+                                          args.level, args.search_seconds, args.search_index)
         elif args.program:
             program = load_program(args.program)
             runs = [part_run.run_part(args.part, args.units, args.outlet, args.powder,
@@ -530,16 +535,38 @@ def cmd_part(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         _complain("interrupted: the run resumes from its newest write when run again")
         return 130
+    if not runs:
+        _complain("no run of the search exists yet: run it first (--search)")
+        return 1
     for r in runs:
         left = r.fraction_left
         empty = r.time_to_empty_s
-        print(f"{r.record.extra['program']['name']}: {r.record.status}, {100 * left:.3g}% of the fill "
+        print(f"{r.record.extra['program']['name']}: {r.record.status}, {100 * left:.4g}% of the fill "
               f"left at {r.record.simulated_s:.3g} s, "
               + (f"empty (1%) at {empty:.3g} s" if empty is not None else "not empty (1%)")
               + f", {r.record.cpu_s / 60:.2f} CPU-min")
-    path = report.write_report(runs)
-    print(f"wrote {path}")
+    if args.search_index is None:
+        print(f"wrote {report.write_report(runs)}")
     return 0 if all(r.record.status == "complete" for r in runs) else 1
+
+
+def _part_search_on_slurm(args: argparse.Namespace) -> int:
+    """The search as a job array (one program per task) and its report as a job after it;
+    the part is meshed here first, so a bad part is refused before anything is queued."""
+    from pathlib import Path as _Path
+    from .part import search
+    from .slurm import Task, options_from, python_argv, submit_and_tell
+    mesh, programs = search.prepare(args.part, args.units, args.outlet, args.level,
+                                    args.search_seconds)
+    name = _Path(mesh["directory"]).parent.parent.name
+    common = [str(_Path(args.part).resolve()), "--units", args.units, "--outlet", args.outlet,
+              "--powder", args.powder, "--level", args.level, "--search"]
+    if args.search_seconds is not None:
+        common += ["--search-seconds", repr(args.search_seconds)]
+    tasks = [Task(python_argv("part", *common, "--search-index", str(i)), name, "continuum",
+                  level=args.level) for i in range(len(programs))]
+    return submit_and_tell(tasks, args.level, f"pb-{name}", options_from(args),
+                           python_argv("part", *common, "--report-only"), args.wait)
 
 
 def cmd_view(args: argparse.Namespace) -> int:
@@ -876,7 +903,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="run the search's programs (orientation x vibration x precession) and rank them")
     p.add_argument("--level", default="smoke", help="cell size: smoke 0.5 mm, standard 0.25 mm, "
                                                       "fine 0.125 mm")
+    p.add_argument("--search-seconds", type=float, default=None, metavar="S",
+                   help="--search: each program's length in s (default: the level's, 0.5 s)")
+    p.add_argument("--search-index", type=int, default=None, metavar="N",
+                   help="--search: run program N (0-7) of the design only (a Slurm task does)")
+    p.add_argument("--report-only", action="store_true",
+                   help="--search: the report from the runs in results/, running none")
     p.add_argument("--force", action="store_true", help="run again even if a current run exists")
+    slurm_options(p)
     p.set_defaults(func=cmd_part)
     p = sub.add_parser("view", help="print the ParaView command that opens a run's fields "
                                      "(continuum case.foam, DEM particle frames and walls)")

@@ -66,10 +66,19 @@ def run_dir(part: str, level: str, program: Program, root: Path = RESULTS) -> Pa
     return root / f"part-{part}" / "continuum" / level / program_slug(program)
 
 
-def inputs_hash(mesh: dict, powder_hash: str, program: Program) -> str:
+#: the part modules that write a run's case: their text is part of the run's inputs
+CASE_WRITERS = ("case.py", "run.py", "powders.py")
+
+
+def inputs_hash(mesh: dict, spec) -> str:
+    """What a run is made from: the mesh, the part's scene (powder, packing, the program's
+    vibrations), the models chosen, the program, and the code that writes the case."""
+    writers = "".join(hashlib.sha256((Path(__file__).parent / f).read_bytes()).hexdigest()
+                      for f in CASE_WRITERS)
     payload = json.dumps({"mesh": mesh["mesh"], "volume_m3": mesh["volume_m3"],
-                          "outlet": mesh["outlet"], "powder": powder_hash,
-                          "program": program.model_dump()}, sort_keys=True, default=str)
+                          "outlet": mesh["outlet"], "scene": scene_hash(spec.scene),
+                          "models": spec.selection.to_dict(), "writers": writers,
+                          "program": spec.program.model_dump()}, sort_keys=True, default=str)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
 
@@ -85,7 +94,7 @@ def run_part(stl: Path, units: str, outlet: str, powder: str, program: Program, 
                      mesh["mesh"]["volume_m3"])
     out = run_dir(name, level, program, root)
     out.mkdir(parents=True, exist_ok=True)
-    key = inputs_hash(mesh, scene_hash(scene), program)
+    key = inputs_hash(mesh, spec)
     with supervise.run_lock(out):
         previous = _previous(out)
         if (previous and previous.complete and not force and previous.scene_hash == key

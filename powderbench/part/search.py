@@ -13,11 +13,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from ..paths import RESULTS
+from ..runs.record import RunRecord, read_timeseries
 from .check import check_and_mesh
-from .program import Program, parse_program
-from .run import PartRun, run_part
+from .program import MAX_PROGRAM_S, Program, parse_program
+from .run import PartRun, run_dir, run_part
+from .surface import PartRefusal
 
 #: simulated time of every search program per level (the smoke search: 8 x about 1.3 CPU-min)
 SEARCH_S = {"smoke": 0.5, "standard": 0.5, "fine": 0.5}
@@ -43,14 +46,16 @@ def outlet_down(mesh_case: Path, outlet: str, bounds_m) -> tuple[list[float], st
     return direction, f"gravity {'+' if direction[axis] > 0 else '-'}{'xyz'[axis]} (outlet down)"
 
 
-def design(mesh: dict, level: str, walls: list[str]) -> list[Program]:
+def design(mesh: dict, level: str, walls: list[str], seconds: float | None = None) -> list[Program]:
+    """The 8 programs, each one step of `seconds` (default SEARCH_S[level])."""
+    seconds = SEARCH_S[level] if seconds is None else seconds
     down, down_name = outlet_down(Path(mesh["directory"]), mesh["outlet"], mesh["bounds_m"])
     orientations = [([0.0, -1.0, 0.0], "upright (gravity -y)"), (down, down_name)]
     programs = []
     for direction, oname in orientations:
         for vibrate in (False, True):
             for precess in (False, True):
-                step = {"duration_s": SEARCH_S[level], "gravity_direction": direction}
+                step = {"duration_s": seconds, "gravity_direction": direction}
                 if vibrate:
                     step["vibration"] = {"walls": walls, **VIBRATION}
                 if precess:
@@ -67,13 +72,48 @@ def rank(runs: list[PartRun]) -> list[PartRun]:
                                        r.time_to_empty_s or 0.0))
 
 
-def search_programs(stl: Path, units: str, outlet: str, powder: str, level: str,
-                    root: Path = RESULTS) -> list[PartRun]:
+def prepare(stl: Path, units: str, outlet: str, level: str, seconds: float | None = None,
+            root: Path = RESULTS) -> tuple[dict, list[Program]]:
+    """The part meshed (its refusals first) and the design's programs for it."""
+    if seconds is not None and not 0 < seconds <= MAX_PROGRAM_S:
+        raise PartRefusal(f"--search-seconds = {seconds:g}: allowed (0, {MAX_PROGRAM_S:g}] s")
     mesh = check_and_mesh(stl, units, outlet, level, root)
     walls = [p for p in mesh["mesh"]["patches"] if p != mesh["outlet"]]
-    programs = design(mesh, level, walls)
+    return mesh, design(mesh, level, walls, seconds)
+
+
+def search_programs(stl: Path, units: str, outlet: str, powder: str, level: str,
+                    seconds: float | None = None, only: int | None = None,
+                    root: Path = RESULTS) -> list[PartRun]:
+    """Run the design's programs (or program `only`, 0-based), ranked."""
+    _, programs = prepare(stl, units, outlet, level, seconds, root)
+    if only is not None and not 0 <= only < len(programs):
+        raise PartRefusal(f"--search-index = {only}: allowed 0 to {len(programs) - 1}")
     runs = []
-    for i, program in enumerate(programs, start=1):
-        print(f"[part search {i}/{len(programs)}] {program.name}", flush=True)
+    for i, program in enumerate(programs):
+        if only is not None and i != only:
+            continue
+        print(f"[part search {i + 1}/{len(programs)}] {program.name}", flush=True)
         runs.append(run_part(stl, units, outlet, powder, program, level, root))
+    return rank(runs)
+
+
+def searched_runs(stl: Path, units: str, outlet: str, level: str, seconds: float | None = None,
+                  root: Path = RESULTS) -> list[PartRun]:
+    """The design's runs as they are in results/ (the report of a search run elsewhere,
+    e.g. by a Slurm array): complete or not, none run here; a program never started is
+    left out and named."""
+    mesh, programs = prepare(stl, units, outlet, level, seconds, root)
+    name = Path(mesh["directory"]).parent.parent.name.removeprefix("part-")
+    runs = []
+    for program in programs:
+        out = run_dir(name, level, program, root)
+        try:
+            record = RunRecord.read(out)
+        except (FileNotFoundError, ValueError, TypeError):
+            print(f"  not run: {program.name}", flush=True)
+            continue
+        series = read_timeseries(out) if (out / "timeseries.csv").exists() else pd.DataFrame(
+            {"t_s": [0.0], "mass_left_fraction_1": [1.0]})
+        runs.append(PartRun(record, out, series))
     return rank(runs)

@@ -138,3 +138,31 @@ def test_a_stopped_job_resumes_on_resubmission(cluster, tmp_path, signal_name, r
     verdict = verify.compare(RESULTS / "conical_hopper" / "continuum" / "smoke", run,
                              "conical_hopper", "continuum", "smoke")
     assert verdict.ok, verify.report([verdict])
+
+
+def test_a_part_search_on_slurm_equals_the_local_runs(cluster, tmp_path):
+    """`powderbench part --search --executor slurm`: the design's 8 programs (0.02 s each
+    here) as one array, the report as a job after it; two of the tasks' runs equal the same
+    programs run here, to 1e-9 (one core, the same binary and inputs)."""
+    import json
+    import pandas as pd
+    roots = {k: dict(POWDERBENCH_NO_ARCHIVE="1", POWDERBENCH_RESULTS=str(tmp_path / k / "results"),
+                     POWDERBENCH_REPORTS=str(tmp_path / k / "reports")) for k in ("slurm", "local")}
+    common = ("part", "parts/u_bend.stl", "--search", "--search-seconds", "0.02", "--level", "smoke")
+    sub = _cli(*common, "--executor", "slurm", "--wait", env=dict(cluster, **roots["slurm"]))
+    assert sub.returncode == 0, sub.stdout + sub.stderr
+    assert "submitted 8 runs as array job" in sub.stdout
+    page = (tmp_path / "slurm" / "reports" / "part-u_bend.md").read_text()
+    assert page.count("| complete |") == 8, page
+    for i in (0, 7):
+        local = _cli(*common, "--search-index", str(i), env=dict(os.environ, **roots["local"]))
+        assert local.returncode == 0, local.stdout + local.stderr
+    runs = tmp_path / "local" / "results" / "part-u_bend" / "continuum" / "smoke"
+    done = sorted(p for p in runs.iterdir() if (p / "run.json").exists())
+    assert len(done) == 2
+    for here in done:
+        there = tmp_path / "slurm" / "results" / "part-u_bend" / "continuum" / "smoke" / here.name
+        assert json.loads((there / "run.json").read_text())["status"] == "complete"
+        a = pd.read_csv(here / "timeseries.csv").mass_left_fraction_1.iloc[-1]
+        b = pd.read_csv(there / "timeseries.csv").mass_left_fraction_1.iloc[-1]
+        assert abs(a - b) <= 1e-9 * abs(a), (here.name, a, b)

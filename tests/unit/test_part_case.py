@@ -98,3 +98,12 @@ def test_search_design_is_the_stated_one():
     assert PRECESSION == {"half_angle_deg": 10.0, "rate_rad_s": 1.0}
     v_rms = VIBRATION["amplitude_m"] * 2 * math.pi * VIBRATION["frequency_Hz"] / math.sqrt(2)
     assert v_rms == pytest.approx(0.111, abs=1e-3)
+
+
+@pytest.mark.parametrize("seconds", [0.0, -1.0, 121.0])
+def test_search_seconds_out_of_range_is_refused_before_the_mesh(tmp_path, seconds):
+    from powderbench.paths import REPO
+    from powderbench.part.search import prepare
+    with pytest.raises(PartRefusal, match=r"--search-seconds = .*: allowed \(0, 120\] s"):
+        prepare(REPO / "parts" / "u_bend.stl", "mm", "outlet", "smoke", seconds, root=tmp_path)
+    assert not any(tmp_path.iterdir())      # nothing meshed
