@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import re
 import shutil
 import time
@@ -189,8 +190,21 @@ def _solve(case: Path, spec, label: str) -> tuple[int, str, int, float]:
                     control[k] = v
         if code != 0 or "drained condition satisfied" in log:
             return code, log, steps, peak
+    _land_writes_on_the_end(case, spec.end_time_s)
     code, log, more, peak2 = run_solver(case, spec, 1, label)
     return code, log, steps + more, max(peak, peak2)
+
+
+def _land_writes_on_the_end(case: Path, end_s: float) -> None:
+    """OpenFOAM counts adjustableRunTime writes from the time a run starts at, so after the
+    start-up (or a resume) the case's interval would pass the program's end unwritten and
+    the trapped map would show an earlier time: the interval is shrunk to divide what is
+    left into whole intervals, the last at the end."""
+    left = end_s - outputs.latest_time(case)
+    with FoamFile(case / "system" / "controlDict") as control:
+        base = float(control["writeInterval"])
+        if left > 0:
+            control["writeInterval"] = left / max(1, math.ceil(left / base - 1e-9))
 
 
 def _series(case: Path, spec) -> pd.DataFrame:

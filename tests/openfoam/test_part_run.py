@@ -1,6 +1,6 @@
 """The U-bend example (parts/u_bend.stl, 1.5 mm channels, its outlet at the top of one leg)
 drained by the real solver under a program at smoke (405 cells): 0.02 s upright, then
-0.02 s turned over with the walls vibrated and gravity precessed. About 20 s."""
+0.025 s turned over with the walls vibrated and gravity precessed. About 25 s."""
 import json
 import math
 import re
@@ -16,7 +16,7 @@ from powderbench.paths import REPO
 G = 9.81
 PROGRAM = parse_program({"name": "upright, then over and shaken", "step": [
     {"duration_s": 0.02, "gravity_direction": [0, -1, 0]},
-    {"duration_s": 0.02, "gravity_direction": [0, 1, 0],
+    {"duration_s": 0.025, "gravity_direction": [0, 1, 0],
      "vibration": {"walls": ["walls"], "frequency_Hz": 20, "amplitude_m": 1.25e-3},
      "precession": {"half_angle_deg": 10, "rate_rad_s": 1}},
 ]})
@@ -33,7 +33,7 @@ def drained(tmp_path_factory):
 def test_the_run_completes_and_keeps_its_mass(drained):
     _, r = drained
     assert r.record.status == "complete", r.record.message
-    assert r.record.simulated_s == pytest.approx(0.04, abs=1e-9)
+    assert r.record.simulated_s == pytest.approx(0.045, abs=1e-9)
     # Eq 24 over the cavity plus what crossed the outlet against the fill: the solver's
     # own bookkeeping (1e-6, the scenes' tolerance; measured 2.5e-10)
     assert r.record.mass_balance_error < 1e-6
@@ -65,17 +65,19 @@ def test_the_program_reaches_the_solver(drained):
         else:
             assert g[1] == pytest.approx(G * math.cos(math.radians(10)), rel=1e-9), (t, g)
     schedule = FoamFieldFile(case / "0" / "Theta.particles")["boundaryField", "walls", "schedule"]
-    assert np.allclose(np.asarray(schedule, float), [[0.02, 0.04, 20, 1.25e-3]], rtol=1e-12)
-    # the write at 0.02 s is already the shaken step's (a step is solved at its new time)
+    assert np.allclose(np.asarray(schedule, float), [[0.02, 0.045, 20, 1.25e-3]], rtol=1e-12)
+    # 0.01 s is the start-up's write, inside the still step; 0.045 s the program's end
     theta = {t: np.asarray(FoamFieldFile(case / t / "Theta.particles").internal_field).max()
-             for t in ("0.01", "0.04")}
-    # measured 1.9e-11 still against 0.041 m2/s2 shaken (Eq 29 with V_rms 0.11 m/s)
-    assert theta["0.04"] > 1e3 * theta["0.01"], theta
+             for t in ("0.01", "0.045")}
+    # measured 1.9e-11 still against about 0.04 m2/s2 shaken (Eq 29, V_rms 0.11 m/s)
+    assert theta["0.045"] > 1e3 * theta["0.01"], theta
 
 
 def test_the_trapped_map_and_the_report(drained, tmp_path):
     root, r = drained
     t = r.record.extra["trapped"]
+    # the map is of the program's end (the writes are made to land on it)
+    assert t["time_s"] == pytest.approx(0.045, abs=1e-9)
     assert t["cells"] == 405 and 0 < t["trapped_cells"] <= 405
     # the pockets partition the trapped cells (all listed when there are few)
     listed = t["pockets"]
