@@ -545,9 +545,27 @@ def cmd_part(args: argparse.Namespace) -> int:
               f"left at {r.record.simulated_s:.3g} s, "
               + (f"empty (1%) at {empty:.3g} s" if empty is not None else "not empty (1%)")
               + f", {r.record.cpu_s / 60:.2f} CPU-min")
+    checks = []
+    if args.dem_check and args.search_index is None:
+        from .part import dem
+        try:
+            checks = dem.cross_check(args.part, args.units, args.outlet, args.powder, args.level,
+                                     runs, run=not args.report_only)
+        except PartRefusal as err:
+            _complain(f"REFUSED --dem-check: {err}")
+            return 2
+        except KeyboardInterrupt:
+            _complain("interrupted: the DEM cross-check reruns its unfinished program from its fill")
+            return 130
+        for role, cont, d in checks:
+            print(f"DEM, {role}: {cont.record.extra['program']['name']}: "
+                  + (f"{d.record.status}, {100 * d.fraction_left:.4g}% left (continuum "
+                     f"{100 * cont.fraction_left:.4g}%), {d.record.particles} particles, "
+                     f"{d.record.cpu_s / 60:.2f} CPU-min" if d else "not run"))
     if args.search_index is None:
-        print(f"wrote {report.write_report(runs)}")
-    return 0 if all(r.record.status == "complete" for r in runs) else 1
+        print(f"wrote {report.write_report(runs, checks=checks)}")
+    return 0 if all(r.record.status == "complete" for r in runs) and \
+        all(d and d.record.status == "complete" for _, _, d in checks) else 1
 
 
 def _part_search_on_slurm(args: argparse.Namespace) -> int:
@@ -909,6 +927,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="--search: run program N (0-7) of the design only (a Slurm task does)")
     p.add_argument("--report-only", action="store_true",
                    help="--search: the report from the runs in results/, running none")
+    p.add_argument("--dem-check", action="store_true",
+                   help="--search: also run the best and the worst program (and the best without "
+                        "vibration) in the DEM on the reduced part, locally; with --report-only, "
+                        "report the DEM runs in results/")
     p.add_argument("--force", action="store_true", help="run again even if a current run exists")
     slurm_options(p)
     p.set_defaults(func=cmd_part)

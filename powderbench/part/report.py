@@ -23,8 +23,8 @@ LIMITS = [
     "powder's: the continuum has no mechanism that arrests a non-cohesive powder (no arching) "
     "nor a rate it would pour at through a few mm, so rank unvibrated programs by neither.",
     "What a program leaves is the continuum's solids fraction above 0.1 at the program's end; "
-    "a DEM cross-check of the best and the worst program (not built yet) is what to trust "
-    "where they disagree.",
+    "the DEM cross-check of the best and the worst program (--dem-check, part/dem.py: the same "
+    "cavity and program, larger particles) is what to trust where they disagree.",
     "The walls' vibration enters as the granular heat flux of Eq 28-30 only: the walls do not "
     "move, so vibration heats and dilates the powder and packs none of it.",
     "The smoke level resolves a channel by 3 cells across; its numbers rank programs, they do "
@@ -68,12 +68,50 @@ def models_table(run) -> pd.DataFrame:
                           "what": c["detail"], "why": c["reason"]} for c in run.record.models])
 
 
-def mass_figure(runs, png: Path) -> Path:
+def dem_table(checks) -> pd.DataFrame:
+    rows = []
+    for role, cont, dem in checks:
+        plan = dem.record.extra.get("plan", {}) if dem else {}
+        rows.append({
+            "checked": role, "program": cont.record.extra["program"]["name"],
+            "continuum left": _pct(cont.fraction_left),
+            "DEM left": _pct(dem.fraction_left) if dem else "not run",
+            "DEM status": dem.record.status if dem else "-",
+            "DEM particles": dem.record.particles if dem else "-",
+            "DEM d (um)": f"{1e6 * plan['diameter_m']:.4g}" if plan else "-",
+            "DEM CPU min": f"{dem.record.cpu_s / 60:.2f}" if dem else "-"})
+    return pd.DataFrame(rows)
+
+
+def dem_verdict(checks) -> str:
+    """Does the DEM rank the best and the worst program as the continuum does, by how much."""
+    by_role = {role: (cont, dem) for role, cont, dem in checks}
+    (best, dem_best), (worst, dem_worst) = by_role["best"], by_role["worst"]
+    if dem_best is None or dem_worst is None:
+        return "The DEM cross-check has not run both the best and the worst program yet."
+    b, w = dem_best.fraction_left, dem_worst.fraction_left
+    text = (f"The DEM {'ranks them the same way' if b < w else 'does not rank them the same way'}: "
+            f"the continuum's best leaves {_pct(b)} in the DEM against its {_pct(best.fraction_left)}, "
+            f"the worst {_pct(w)} against {_pct(worst.fraction_left)}.")
+    if "best without vibration" in by_role and by_role["best without vibration"][1] is not None:
+        cont, dem = by_role["best without vibration"]
+        text += (f" Without vibration ('{cont.record.extra['program']['name']}') the DEM leaves "
+                 f"{_pct(dem.fraction_left)} where the continuum leaves {_pct(cont.fraction_left)}"
+                 + (": the DEM ranks it above the continuum's best" if dem.fraction_left < b else "")
+                 + ".")
+    return text
+
+
+def mass_figure(runs, png: Path, checks=()) -> Path:
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for r in rank(runs):
         ax.plot(r.series.t_s, 100 * r.series.mass_left_fraction_1,
                 label=r.record.extra["program"]["name"])
+    for role, cont, dem in checks:
+        if dem is not None:
+            ax.plot(dem.series.t_s, 100 * dem.series.mass_left_fraction_1, ls="--",
+                    label=f"DEM, {role}: {cont.record.extra['program']['name']}")
     ax.axhline(1.0, color="0.5", ls=":", lw=1)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("fill left in the part (%)")
@@ -85,12 +123,13 @@ def mass_figure(runs, png: Path) -> Path:
     return png
 
 
-def write_report(runs, out: Path = REPORTS) -> Path:
+def write_report(runs, out: Path = REPORTS, checks=()) -> Path:
     ordered = rank(runs)
     name = ordered[0].record.scene           # part-<name>
     figs = out / "figures" / name
     figs.mkdir(parents=True, exist_ok=True)
-    figures = [("fill left against time", mass_figure(runs, figs / "mass.png"))]
+    figures = [("fill left against time (dashed: the DEM cross-check)",
+                mass_figure(runs, figs / "mass.png", checks))]
     for i, r in enumerate(ordered, start=1):
         t = r.record.extra.get("trapped")
         if t:
@@ -112,8 +151,13 @@ def write_report(runs, out: Path = REPORTS) -> Path:
     pockets = pockets_table(best)
     md = [f"# powderbench part: {name}", "", lead, "", "## Programs, best first", "",
           markdown_table(ranking), "", "## Trapped pockets of the best program", ""]
-    md += [markdown_table(pockets) if len(pockets) else "none above alpha 0.1", "",
-           "## Models", "", markdown_table(models), "", "## Known limits", ""]
+    md += [markdown_table(pockets) if len(pockets) else "none above alpha 0.1", ""]
+    if checks:
+        md += ["## DEM cross-check", "", dem_verdict(checks), "", markdown_table(dem_table(checks)), "",
+               "Reductions of the DEM runs: "
+               + "; ".join(next(d for _, _, d in checks if d).record.extra["reductions"])
+               if any(d for _, _, d in checks) else "", ""]
+    md += ["## Models", "", markdown_table(models), "", "## Known limits", ""]
     md += [f"- {x}" for x in LIMITS] + ["", "## Figures", ""]
     md += markdown_figures(figures, f"figures/{name}")
     md += [f"VTK of each map (ParaView): the `case/VTK/` folder of each run under "
@@ -127,6 +171,12 @@ def write_report(runs, out: Path = REPORTS) -> Path:
     h.append("<h2>Trapped pockets of the best program</h2>")
     h.append(html_table(pockets, "cells above alpha 0.1 joined by shared faces") if len(pockets)
              else "<p>none above alpha 0.1</p>")
+    if checks:
+        h.append("<h2>DEM cross-check</h2><p>" + html.escape(dem_verdict(checks)) + "</p>")
+        h.append(html_table(dem_table(checks), "the same cavity and program in LIGGGHTS (part/dem.py)"))
+        dems = [d for _, _, d in checks if d]
+        if dems:
+            h.append("<p>Reductions: " + html.escape("; ".join(dems[0].record.extra["reductions"])) + "</p>")
     h.append(html_gallery(figures))
     h.append("<h2>Models</h2>" + html_table(models, "what ran and why"))
     h.append("<h2>Known limits</h2><ul>" + "".join(f"<li>{html.escape(x)}</li>" for x in LIMITS)

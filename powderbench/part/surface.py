@@ -230,12 +230,23 @@ def _ray_hits(tris: np.ndarray, origin: np.ndarray, direction: np.ndarray,
 
 
 def contains(part: PartSurface, point: np.ndarray) -> bool:
-    """Whether a point is inside the closed surface: an odd number of crossings along a
-    direction no face of a grid-aligned part lies along."""
+    """Whether a point is inside the closed surface."""
+    return bool(contains_points(part, np.asarray(point, float)[None, :])[0])
+
+
+def contains_points(part: PartSurface, points: np.ndarray) -> np.ndarray:
+    """Which of the (n, 3) points are inside the closed surface: an odd number of crossings
+    along a direction no face of a grid-aligned part lies along (chunks of RAY_BUDGET)."""
     direction = np.array([[0.5773, 0.5574, 0.5966]])
     direction /= np.linalg.norm(direction)
-    hits = _ray_hits(part.triangles, np.asarray(point, float)[None, :], direction, 0.0)
-    return int(np.isfinite(hits).sum()) % 2 == 1
+    tris = part.triangles
+    points = np.asarray(points, float).reshape(-1, 3)
+    chunk = max(1, RAY_BUDGET // max(1, len(tris)))
+    inside = np.zeros(len(points), bool)
+    for i in range(0, len(points), chunk):
+        hits = _ray_hits(tris, points[i:i + chunk], direction, 0.0)
+        inside[i:i + chunk] = np.isfinite(hits).sum(axis=1) % 2 == 1
+    return inside
 
 
 def thickness_m(part: PartSurface, max_rays: int = MAX_THICKNESS_RAYS) -> tuple[float, np.ndarray, np.ndarray]:

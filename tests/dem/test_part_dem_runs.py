@@ -1,0 +1,59 @@
+"""The part DEM cross-check in real LIGGGHTS runs (powderbench/part/dem.py): the U-bend
+example (1.5 mm channels, its outlet at the top of one leg) at the smoke level, 6,242
+particles of 187.5 um, settled 0.05 s with the outlet closed, then 0.02 s of a program.
+About 2 minutes on one core."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from powderbench.part.dem import run_part_dem
+from powderbench.part.program import parse_program
+from powderbench.paths import REPO
+
+UBEND = REPO / "parts" / "u_bend.stl"
+
+
+def _program(name, gravity_y):
+    return parse_program({"name": name, "step": [
+        {"duration_s": 0.02, "gravity_direction": [0, gravity_y, 0]}]})
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    root = tmp_path_factory.mktemp("part-dem")
+    return {name: run_part_dem(UBEND, "mm", "outlet", "in625", _program(name, g), "smoke", root)
+            for name, g in (("upright", -1), ("outlet down", 1))}
+
+
+def test_both_runs_complete_with_their_reductions_recorded(runs):
+    for r in runs.values():
+        assert r.record.status == "complete", r.record.message
+        assert r.record.particles == 6242
+        assert r.record.simulated_s == pytest.approx(0.02, abs=2 * r.record.time_step_s)
+        assert any("enlarged from 34.4 um" in x for x in r.record.extra["reductions"])
+
+
+def test_upright_nothing_leaves(runs):
+    # the outlet tops a 9 mm leg: a settled, unshaken fill cannot rise out of it
+    # (exact: no particle lost, every output)
+    s = runs["upright"].series
+    assert (s.particles_in_box_1 == 6242).all()
+    assert s.mass_left_fraction_1.iloc[-1] == 1.0
+
+
+def test_outlet_down_the_grains_pour_out(runs):
+    # turned over, the outlet leg's column falls out: the count only falls (exact), and by
+    # 0.02 s more than 3% of the fill has left (measured 9.9%; the continuum at this
+    # orientation without vibration leaves 99.98%: its maxNut-limited creep, report.LIMITS)
+    s = runs["outlet down"].series
+    assert (np.diff(s.particles_in_box_1.to_numpy()) <= 0).all()
+    assert s.mass_left_fraction_1.iloc[-1] < 0.97
+    saved = pd.read_csv(runs["outlet down"].directory / "timeseries.csv")
+    assert saved.mass_left_fraction_1.iloc[-1] == pytest.approx(s.mass_left_fraction_1.iloc[-1])
+
+
+def test_a_finished_run_is_reused(runs):
+    r = runs["upright"]
+    again = run_part_dem(UBEND, "mm", "outlet", "in625", _program("upright", -1), "smoke",
+                         r.directory.parents[3])
+    assert again.record.ended_utc == r.record.ended_utc
