@@ -924,7 +924,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--search-seconds", type=float, default=None, metavar="S",
                    help="--search: each program's length in s (default: the level's, 0.5 s)")
     p.add_argument("--search-index", type=int, default=None, metavar="N",
-                   help="--search: run program N (0-7) of the design only (a Slurm task does)")
+                   help="--search: run program N (0-7, or 0-3 for a part drained at its bottom) of the design only (a Slurm task does)")
     p.add_argument("--report-only", action="store_true",
                    help="--search: the report from the runs in results/, running none")
     p.add_argument("--dem-check", action="store_true",

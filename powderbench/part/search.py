@@ -3,7 +3,8 @@ and ranked by the share of the fill left at their common end (then by the time t
 
 The design, 2 x 2 x 2 = 8 one-step programs of SEARCH_S[level]:
 - orientation: upright (gravity -y, the part as drawn) or outlet down (gravity along the
-  axis direction nearest to the line from the cavity's centre to its outlet);
+  axis direction nearest to the line from the cavity's centre to its outlet); where the
+  outlet is at the bottom as drawn the two are one, and the design has 4 programs;
 - vibration: none, or every wall at VIBRATION (the duct scene's 20 Hz and 1.25 mm,
   V_rms 0.11 m/s: the walls do not move, the amplitude sets Eq 29's heat flux only);
 - precession: none, or PRECESSION (the duct study's 10 deg at 1 rad/s).
@@ -47,10 +48,12 @@ def outlet_down(mesh_case: Path, outlet: str, bounds_m) -> tuple[list[float], st
 
 
 def design(mesh: dict, level: str, walls: list[str], seconds: float | None = None) -> list[Program]:
-    """The 8 programs, each one step of `seconds` (default SEARCH_S[level])."""
+    """The 8 (or 4) programs, each one step of `seconds` (default SEARCH_S[level])."""
     seconds = SEARCH_S[level] if seconds is None else seconds
     down, down_name = outlet_down(Path(mesh["directory"]), mesh["outlet"], mesh["bounds_m"])
-    orientations = [([0.0, -1.0, 0.0], "upright (gravity -y)"), (down, down_name)]
+    orientations = [([0.0, -1.0, 0.0], "upright (gravity -y)")]
+    if down != [0.0, -1.0, 0.0]:      # a part whose outlet is at its bottom has one (4 programs)
+        orientations.append((down, down_name))
     programs = []
     for direction, oname in orientations:
         for vibrate in (False, True):

@@ -107,3 +107,14 @@ def test_search_seconds_out_of_range_is_refused_before_the_mesh(tmp_path, second
     with pytest.raises(PartRefusal, match=r"--search-seconds = .*: allowed \(0, 120\] s"):
         prepare(REPO / "parts" / "u_bend.stl", "mm", "outlet", "smoke", seconds, root=tmp_path)
     assert not any(tmp_path.iterdir())      # nothing meshed
+
+
+@pytest.mark.parametrize("down, count", [([0.0, 1.0, 0.0], 8), ([0.0, -1.0, 0.0], 4)])
+def test_search_design_has_each_orientation_once(monkeypatch, down, count):
+    # a part drained at its bottom as drawn (the lattice) is upright when its outlet is down:
+    # one orientation, 2 x 2 programs, none run twice under two names
+    from powderbench.part import search
+    monkeypatch.setattr(search, "outlet_down", lambda *a: (down, "outlet down"))
+    programs = search.design({"directory": ".", "outlet": "outlet", "bounds_m": None}, "smoke", ["walls"])
+    assert len(programs) == count
+    assert len({p.step[0].model_dump_json() for p in programs}) == count
