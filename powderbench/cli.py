@@ -549,8 +549,13 @@ def cmd_part(args: argparse.Namespace) -> int:
     if args.dem_check and args.search_index is None:
         from .part import dem
         try:
-            checks = dem.cross_check(args.part, args.units, args.outlet, args.powder, args.level,
-                                     runs, run=not args.report_only)
+            if args.search:
+                checks = dem.cross_check(args.part, args.units, args.outlet, args.powder,
+                                         args.level, runs, run=not args.report_only)
+            else:
+                checks = [("this program", runs[0], dem.run_part_dem(
+                    args.part, args.units, args.outlet, args.powder, program, args.level,
+                    force=args.force))]
         except PartRefusal as err:
             _complain(f"REFUSED --dem-check: {err}")
             return 2
@@ -928,9 +933,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--report-only", action="store_true",
                    help="--search: the report from the runs in results/, running none")
     p.add_argument("--dem-check", action="store_true",
-                   help="--search: also run the best and the worst program (and the best without "
-                        "vibration) in the DEM on the reduced part, locally; with --report-only, "
-                        "report the DEM runs in results/")
+                   help="also run the program in the DEM on the reduced part (with --search: the "
+                        "best, the worst and the best without vibration), locally; with "
+                        "--search --report-only, report the DEM runs in results/")
     p.add_argument("--force", action="store_true", help="run again even if a current run exists")
     slurm_options(p)
     p.set_defaults(func=cmd_part)

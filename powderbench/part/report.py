@@ -27,6 +27,11 @@ LIMITS = [
     "cavity and program, larger particles) is what to trust where they disagree.",
     "The walls' vibration enters as the granular heat flux of Eq 28-30 only: the walls do not "
     "move, so vibration heats and dilates the powder and packs none of it.",
+    "Vibrated, the continuum moves powder against gravity that shaken spheres do not: the "
+    "U-bend held with its outlet on top and vibrated loses 46% of its fill upwards in 0.5 s in "
+    "the continuum and none in the DEM with its walls shaken at 2 g (README, Bring your own "
+    "part). The more of a vibrated program's drain runs uphill, the more optimistic its "
+    "residual here.",
     "The smoke level resolves a channel by 3 cells across; its numbers rank programs, they do "
     "not converge a residual.",
 ]
@@ -86,6 +91,10 @@ def dem_table(checks) -> pd.DataFrame:
 def dem_verdict(checks) -> str:
     """Does the DEM rank the best and the worst program as the continuum does, by how much."""
     by_role = {role: (cont, dem) for role, cont, dem in checks}
+    if "best" not in by_role:
+        return " ".join(f"'{c.record.extra['program']['name']}': the DEM leaves "
+                        + (f"{_pct(d.fraction_left)}" if d else "(not run)")
+                        + f" where the continuum leaves {_pct(c.fraction_left)}." for _, c, d in checks)
     (best, dem_best), (worst, dem_worst) = by_role["best"], by_role["worst"]
     if dem_best is None or dem_worst is None:
         return "The DEM cross-check has not run both the best and the worst program yet."
