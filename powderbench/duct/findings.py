@@ -54,6 +54,45 @@ PAPER = {
 }
 
 
+#: why a finding reads "no" where it does (by finding and engine): the mechanism the
+#: README's duct-study section measures, and the command or row that shows it
+WHY_NOT = {
+    (1, "dem"): "the DEM's spheres, 4.8 across the 2 mm gap at 12 times the powder's size, "
+                "arch and stop above 10% of the fill: a reduction of the set-up",
+    (2, "continuum"): "precession piles the powder into one corner of the square hopper "
+                      "(finding 5's corner shares), which drains last",
+    (2, "dem"): "unvibrated, the reduced spheres arch whether precessed or not",
+    (3, "continuum"): "the walls' heat flux (Eq 28-30) heats and packs the powder in the duct "
+                      "and raises its kinetic-theory viscosity, where the paper's vibration "
+                      "fluidises it (scripts/duct-state.py --sweep 1: the duct's solids "
+                      "fraction and Theta)",
+    (3, "dem"): "the shaken duct slows the spheres a little; why is not measured",
+    (4, "continuum"): "at a fixed amplitude the wall speed grows with f, and the wall's heat flux "
+                      "heats the duct's powder about as its square: a hotter, more dilute powder "
+                      "carries less and nothing in the model arrests the dilution "
+                      "(scripts/duct-state.py --sweep 3)",
+    (5, "continuum"): "precession piles the powder into one hopper corner (this row's corner "
+                      "shares), which drains last; still, the four corners drain alike",
+    (6, "continuum"): "the paper's mechanism, Eq 38's centrifugal term, is at most this row's "
+                      "share of g here; the rates differ in how far gravity's azimuth turns over "
+                      "the drain, and why the faster turn leaves less is not measured",
+}
+#: why a finding's sweep was left out (the issue allows sweeps 4 and 5 so)
+LEFT_OUT = {
+    7: "sweep 4 (1.5 to 0.5 mm) not run: its duct cells shrink with the gap, and the sittings "
+       "went to the required sweeps 1-3; `powderbench duct-study --run --sweep 4` runs it",
+}
+
+
+def why(number: int, by_engine: dict) -> str:
+    """The WHY_NOT of each engine whose verdict is no, and a left-out sweep's reason."""
+    parts = [f"{engine}: {WHY_NOT[(number, engine)]}" for engine, (_, verdict) in by_engine.items()
+             if verdict is not None and not verdict and (number, engine) in WHY_NOT]
+    if number in LEFT_OUT and all(v is None for _, v in by_engine.values()):
+        parts.append(LEFT_OUT[number])
+    return "; ".join(parts)
+
+
 @dataclass
 class Measured:
     case: Case

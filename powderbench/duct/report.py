@@ -41,7 +41,8 @@ def findings_table(found: list[fnd.Finding]) -> pd.DataFrame:
     for f in found:
         cont, dem = f.by_engine.get("continuum", ("", None)), f.by_engine.get("dem", ("", None))
         rows.append({"finding": f.number, "paper": f.paper, "continuum": cont[0], "DEM": dem[0],
-                     "reproduced? (continuum / DEM)": f"{_verdict(cont[1], cont[0])} / {_verdict(dem[1], dem[0])}"})
+                     "reproduced? (continuum / DEM)": f"{_verdict(cont[1], cont[0])} / {_verdict(dem[1], dem[0])}",
+                     "why not (where no, or left out)": fnd.why(f.number, f.by_engine)})
     return pd.DataFrame(rows)
 
 

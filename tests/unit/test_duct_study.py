@@ -481,3 +481,18 @@ def test_a_run_made_by_other_engine_code_is_used_named_and_refreshed(tmp_path, m
         _write_run(case, t, 2e-3 - 1e-3 * t, code_hash="0123456789abcdef", scene_hash_="f" * 16)
         m = findings.measure(case)
     assert m.status == "stale" and not m.ok and not m.other_code, m
+
+
+def test_every_no_has_its_why_and_a_left_out_sweep_its_reason():
+    """A finding that reads no says why in the table (findings.WHY_NOT: each (finding,
+    engine) the archive reads no for has its text); one whose sweep is left out says so."""
+    # a verdict may be numpy's bool (a comparison of measured rates)
+    row = findings.Finding(3, findings.PAPER[3], {"continuum": ("x", np.bool_(False)), "dem": ("y", True)})
+    missing = findings.Finding(7, findings.PAPER[7], {"continuum": ("1 of 5", None),
+                                                      "dem": ("not run: ...", None)})
+    table = report.findings_table([row, missing])
+    why = list(table["why not (where no, or left out)"])
+    assert why[0].startswith("continuum: the walls' heat flux") and "dem:" not in why[0]
+    assert why[1].startswith("sweep 4 (1.5 to 0.5 mm) not run")
+    for (number, engine) in findings.WHY_NOT:
+        assert 1 <= number <= 7 and engine in ("continuum", "dem")
