@@ -517,11 +517,12 @@ def cmd_part(args: argparse.Namespace) -> int:
         if args.search and args.executor == "slurm":
             return _part_search_on_slurm(args)
         if args.search and args.report_only:
-            runs = search.searched_runs(args.part, args.units, args.outlet, args.level,
-                                        args.search_seconds)
+            runs = search.searched_runs(args.part, args.units, args.outlet, args.powder,
+                                        args.level, args.search_seconds)
         elif args.search:
             runs = search.search_programs(args.part, args.units, args.outlet, args.powder,
-                                          args.level, args.search_seconds, args.search_index)
+                                          args.level, args.search_seconds, args.search_index,
+                                          force=args.force)
         elif args.program:
             program = load_program(args.program)
             runs = [part_run.run_part(args.part, args.units, args.outlet, args.powder,
@@ -810,7 +811,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("archive", help="copy complete runs of results/ into the committed "
                                         "benchmarks/ (run.json with provenance, timeseries.csv), "
                                         "or --verify one archived run by running it again")
-    p.add_argument("scenes", nargs="*", help="shipped scene names (default: all)")
+    p.add_argument("scenes", nargs="*", help="shipped scene names, or part-<name> for a part's "
+                                             "runs (powderbench part; default: all)")
     p.add_argument("--level", default=None, help="only this level (default: every level)")
     p.add_argument("--allow-dirty", action="store_true",
                    help="archive runs made from a tree with uncommitted changes (recorded)")
@@ -931,12 +933,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--search-index", type=int, default=None, metavar="N",
                    help="--search: run program N (0-7, or 0-3 for a part drained at its bottom) of the design only (a Slurm task does)")
     p.add_argument("--report-only", action="store_true",
-                   help="--search: the report from the runs in results/, running none")
+                   help="--search: the report from the runs stored in results/ or benchmarks/, "
+                        "running none")
     p.add_argument("--dem-check", action="store_true",
                    help="also run the program in the DEM on the reduced part (with --search: the "
                         "best, the worst and the best without vibration), locally; with "
                         "--search --report-only, report the DEM runs in results/")
-    p.add_argument("--force", action="store_true", help="run again even if a current run exists")
+    p.add_argument("--force", action="store_true",
+                   help="run again even if a current run is stored (results/ or benchmarks/): "
+                        "remakes the fields, and so the map, of an archived run")
     slurm_options(p)
     p.set_defaults(func=cmd_part)
     p = sub.add_parser("view", help="print the ParaView command that opens a run's fields "

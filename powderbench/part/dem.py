@@ -35,7 +35,7 @@ from ..dem import deck as scene_deck
 from ..dem import physics
 from ..dem.runner import _dpkg_version, _liggghts_command, code_hash as dem_code_hash
 from ..paths import RESULTS
-from ..runs import supervise
+from ..runs import archive, supervise
 from ..runs.record import RunRecord, write_timeseries
 from ..scenes.selection import select_models
 from .check import parse_outlet
@@ -285,28 +285,64 @@ def _key(plan: PartDemPlan, program: Program, stl: Path, units: str, outlet: str
 PartDemRun = PartRun
 
 
-def run_part_dem(stl: Path, units: str, outlet: str, powder: str, program: Program, level: str,
-                 root: Path = RESULTS, force: bool = False) -> PartDemRun:
-    """The DEM of the program on the reduced part: refusals first, reused when done; an
-    interrupted run is recorded so and starts again from its fill (it costs minutes)."""
+def _prepared(stl: Path, units: str, outlet: str, powder: str, program: Program, level: str,
+              root: Path):
+    """Refusals, the reduced part's plan and fill, and the run's folder and inputs hash."""
     scene = powder_scene(powder)
     part = load_part(stl, units, parse_outlet(outlet))
     thinnest = check_thickness(part, level, cell_size_m(level), PART_LEVELS_M)
     walls = [w for w in part.solids if w != part.outlet]
     check_walls(program, list(part.solids), part.outlet)
     plan, centres = plan_part_dem(part, thinnest, scene, program)
-    out = dem_dir(part.name, level, program, root)
+    return scene, part, walls, plan, centres, dem_dir(part.name, level, program, root), \
+        _key(plan, program, stl, units, outlet)
+
+
+def _current(rec: RunRecord | None, key: str) -> bool:
+    return bool(rec and rec.complete and rec.scene_hash == key and rec.code_hash == dem_code_hash())
+
+
+def _read(directory: Path) -> RunRecord | None:
+    try:
+        return RunRecord.read(directory)
+    except (FileNotFoundError, ValueError, TypeError):
+        return None
+
+
+def run_part_dem(stl: Path, units: str, outlet: str, powder: str, program: Program, level: str,
+                 root: Path = RESULTS, force: bool = False) -> PartDemRun:
+    """The DEM of the program on the reduced part: refusals first, reused when done (from
+    results/ or the benchmark archive); an interrupted run is recorded so and starts again
+    from its fill (it costs minutes)."""
+    scene, part, walls, plan, centres, out, key = _prepared(stl, units, outlet, powder, program,
+                                                             level, root)
     out.mkdir(parents=True, exist_ok=True)
-    key = _key(plan, program, stl, units, outlet)
     with supervise.run_lock(out):
-        try:
-            previous = RunRecord.read(out)
-        except (FileNotFoundError, ValueError, TypeError):
-            previous = None
-        if (previous and previous.complete and not force and previous.scene_hash == key
-                and previous.code_hash == dem_code_hash()):
+        previous = _read(out)
+        if not force and _current(previous, key):
             return PartDemRun(previous, out, pd.read_csv(out / "timeseries.csv"))
+        archived = None if force else archive.reuse(out, lambda rec: _current(rec, key))
+        if archived is not None:
+            return PartDemRun(archived, out, pd.read_csv(out / "timeseries.csv"))
         return _run(out, plan, centres, part, walls, program, scene, level, key)
+
+
+def stored_dem(stl: Path, units: str, outlet: str, powder: str, program: Program, level: str,
+               root: Path = RESULTS) -> PartDemRun | None:
+    """The program's DEM run as stored, running none: current in results/, else in the
+    archive; else whatever exists, `stale` saying why it is not current; None if never run."""
+    *_, out, key = _prepared(stl, units, outlet, powder, program, level, root)
+    base = archive.for_results(root)
+    found = [(d, _read(d)) for d in [out] + ([base / out.relative_to(root)] if base else [])]
+    for d, rec in found:
+        if _current(rec, key):
+            return PartDemRun(rec, d, pd.read_csv(d / "timeseries.csv"))
+    for d, rec in found:
+        if rec is not None and (d / "timeseries.csv").exists():
+            why = ("" if not rec.complete else "made by other DEM code" if rec.code_hash != dem_code_hash()
+                   else "made from another plan (part, powder, program or deck code)")
+            return PartDemRun(rec, d, pd.read_csv(d / "timeseries.csv"), why)
+    return None
 
 
 def _run(out: Path, plan, centres, part, walls, program, scene, level, key) -> PartDemRun:
@@ -413,7 +449,7 @@ def checked_programs(ranked: list) -> list[tuple[str, object]]:
 def cross_check(stl: Path, units: str, outlet: str, powder: str, level: str, ranked: list,
                 root: Path = RESULTS, run: bool = True) -> list[tuple[str, object, PartDemRun | None]]:
     """(role, continuum run, DEM run) of each checked program; with run=False the DEM runs
-    as they are in results/ (None where there is none)."""
+    as they are stored (stored_dem; None where there is none)."""
     from .program import parse_program
     out = []
     for role, cont in checked_programs(ranked):
@@ -422,11 +458,6 @@ def cross_check(stl: Path, units: str, outlet: str, powder: str, level: str, ran
             print(f"[part DEM cross-check] {role}: {program.name}", flush=True)
             dem = run_part_dem(stl, units, outlet, powder, program, level, root)
         else:
-            directory = dem_dir(cont.record.scene.removeprefix("part-"), level, program, root)
-            try:
-                dem = PartDemRun(RunRecord.read(directory), directory,
-                                 pd.read_csv(directory / "timeseries.csv"))
-            except (FileNotFoundError, ValueError, TypeError):
-                dem = None
+            dem = stored_dem(stl, units, outlet, powder, program, level, root)
         out.append((role, cont, dem))
     return out

@@ -41,13 +41,21 @@ def _pct(x: float) -> str:
     return f"{100 * x:.4g}%"
 
 
+def _made(run) -> str:
+    """Where the run was read from and when it was made (the archive's runs outlive results/)."""
+    when = (run.record.ended_utc or run.record.started_utc)[:10]
+    return f"{'archive' if run.origin == 'archive' else 'here'}, {when} at {run.record.commit[:8]}"
+
+
 def ranking_table(runs) -> pd.DataFrame:
     rows = []
     for i, r in enumerate(rank(runs), start=1):
         t = r.record.extra.get("trapped") or {}
         empty = r.time_to_empty_s
         rows.append({
-            "rank": i, "program": r.record.extra["program"]["name"], "status": r.record.status,
+            "rank": i, "program": r.record.extra["program"]["name"],
+            "status": r.record.status + (f" (STALE: {r.stale})" if r.stale else ""),
+            "made": _made(r),
             "end_s": f"{r.record.simulated_s:.3g}",
             "fill left": _pct(r.fraction_left),
             "time to 1% (s)": f"{empty:.3g}" if empty is not None else "not reached",
@@ -81,7 +89,9 @@ def dem_table(checks) -> pd.DataFrame:
             "checked": role, "program": cont.record.extra["program"]["name"],
             "continuum left": _pct(cont.fraction_left),
             "DEM left": _pct(dem.fraction_left) if dem else "not run",
-            "DEM status": dem.record.status if dem else "-",
+            "DEM status": (dem.record.status + (f" (STALE: {dem.stale})" if dem.stale else ""))
+                          if dem else "-",
+            "DEM made": _made(dem) if dem else "-",
             "DEM particles": dem.record.particles if dem else "-",
             "DEM d (um)": f"{1e6 * plan['diameter_m']:.4g}" if plan else "-",
             "DEM CPU min": f"{dem.record.cpu_s / 60:.2f}" if dem else "-"})
@@ -139,12 +149,19 @@ def write_report(runs, out: Path = REPORTS, checks=()) -> Path:
     figs.mkdir(parents=True, exist_ok=True)
     figures = [("fill left against time (dashed: the DEM cross-check)",
                 mass_figure(runs, figs / "mass.png", checks))]
+    unmapped = []
     for i, r in enumerate(ordered, start=1):
         t = r.record.extra.get("trapped")
-        if t:
+        if t and (r.directory / t["png"]).is_file():
             target = figs / f"trapped_{i}.png"
             shutil.copyfile(r.directory / t["png"], target)
             figures.append((f"{i}. {r.record.extra['program']['name']}: where the powder stays", target))
+        elif t:
+            unmapped.append(r.record.extra["program"]["name"])
+    # an archived run keeps its map's numbers (run.json) but not the fields its picture is of
+    no_map = (f"No map picture for {len(unmapped)} program(s) read from the archive without "
+              f"their fields ({'; '.join(unmapped)}): the same command with `--force` runs them "
+              "again and remakes them." if unmapped else "")
     best, worst = ordered[0], ordered[-1]
     mesh = best.record.extra["mesh"]
     cpu_min = sum(r.record.cpu_s for r in runs) / 60
@@ -168,7 +185,7 @@ def write_report(runs, out: Path = REPORTS, checks=()) -> Path:
                if any(d for _, _, d in checks) else "", ""]
     md += ["## Models", "", markdown_table(models), "", "## Known limits", ""]
     md += [f"- {x}" for x in LIMITS] + ["", "## Figures", ""]
-    md += markdown_figures(figures, f"figures/{name}")
+    md += markdown_figures(figures, f"figures/{name}") + ([no_map, ""] if no_map else [])
     md += [f"VTK of each map (ParaView): the `case/VTK/` folder of each run under "
            f"results/{name}/continuum/{best.record.level}/."]
     md_path = out / f"{name}.md"
@@ -187,6 +204,8 @@ def write_report(runs, out: Path = REPORTS, checks=()) -> Path:
         if dems:
             h.append("<p>Reductions: " + html.escape("; ".join(dems[0].record.extra["reductions"])) + "</p>")
     h.append(html_gallery(figures))
+    if no_map:
+        h.append(f"<p>{html.escape(no_map)}</p>")
     h.append("<h2>Models</h2>" + html_table(models, "what ran and why"))
     h.append("<h2>Known limits</h2><ul>" + "".join(f"<li>{html.escape(x)}</li>" for x in LIMITS)
              + "</ul>")

@@ -2,8 +2,10 @@
 at the as-printed packing and drained by the continuum under the program, into
 results/part-<name>/continuum/<level>/<program>/ with run.json (provenance, cost, mesh
 quality), timeseries.csv (the mass left, Eq 24 over the cavity) and the trapped-powder
-map of the last fields (trapped.py). A run whose inputs and code are unchanged is reused;
-an interrupted one resumes from its newest write."""
+map of the last fields (trapped.py). A run whose inputs and code are unchanged is reused,
+from results/ or from the benchmark archive (benchmarks/part-<name>/..., `powderbench
+archive`: run.json and timeseries.csv, no fields, so no map); an interrupted one resumes
+from its newest write."""
 from __future__ import annotations
 
 import hashlib
@@ -22,8 +24,8 @@ from ..continuum import outputs
 from ..continuum.foam import fatal_message, solver_version
 from ..continuum.runner import code_hash, run_solver
 from ..paths import RESULTS
-from ..runs import supervise
-from ..runs.record import RunRecord, children_cpu_s, write_timeseries
+from ..runs import archive, supervise
+from ..runs.record import RunRecord, children_cpu_s, read_timeseries, write_timeseries
 from ..scenes.loading import scene_hash
 from .case import centroid_m, part_spec, write_part_case
 from .check import check_and_mesh
@@ -43,6 +45,12 @@ class PartRun:
     record: RunRecord
     directory: Path
     series: pd.DataFrame      # t_s, mass_in_domain_kg, mass_out_kg, mass_left_fraction_1
+    stale: str = ""           # why a run shown is not of these inputs and code ('' when it is)
+
+    @property
+    def origin(self) -> str:
+        """'archive' for a run read from benchmarks/ or copied out of it, 'run' for one made here."""
+        return archive.origin_of(self.record, self.directory)
 
     @property
     def fraction_left(self) -> float:
@@ -83,9 +91,9 @@ def inputs_hash(mesh: dict, spec) -> str:
     return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
 
-def run_part(stl: Path, units: str, outlet: str, powder: str, program: Program, level: str,
-             root: Path = RESULTS, force: bool = False) -> PartRun:
-    """Mesh (refusals first), write, run or reuse, and measure one program on the part."""
+def _prepared(stl: Path, units: str, outlet: str, powder: str, program: Program, level: str,
+              root: Path):
+    """The part meshed (refusals first) and the run's spec, folder and inputs hash."""
     scene = powder_scene(powder)                 # refused by name before any compute
     mesh = check_and_mesh(stl, units, outlet, level, root)
     patches = list(mesh["mesh"]["patches"])
@@ -93,15 +101,49 @@ def run_part(stl: Path, units: str, outlet: str, powder: str, program: Program, 
     name = Path(mesh["directory"]).parent.parent.name.removeprefix("part-")
     spec = part_spec(name, scene, program, patches, mesh["outlet"], mesh["cell_size_m"],
                      mesh["mesh"]["volume_m3"])
-    out = run_dir(name, level, program, root)
+    return spec, mesh, run_dir(name, level, program, root), inputs_hash(mesh, spec)
+
+
+def _current(rec: RunRecord | None, key: str) -> bool:
+    return bool(rec and rec.complete and rec.scene_hash == key and rec.code_hash == code_hash())
+
+
+def run_part(stl: Path, units: str, outlet: str, powder: str, program: Program, level: str,
+             root: Path = RESULTS, force: bool = False) -> PartRun:
+    """Mesh (refusals first), write, run or reuse, and measure one program on the part."""
+    spec, mesh, out, key = _prepared(stl, units, outlet, powder, program, level, root)
     out.mkdir(parents=True, exist_ok=True)
-    key = inputs_hash(mesh, spec)
     with supervise.run_lock(out):
         previous = _previous(out)
-        if (previous and previous.complete and not force and previous.scene_hash == key
-                and previous.code_hash == code_hash()):
-            return PartRun(previous, out, _series(out / "case", spec))
+        if not force and _current(previous, key):
+            return PartRun(previous, out, read_timeseries(out))
+        archived = None if force else archive.reuse(out, lambda rec: _current(rec, key))
+        if archived is not None:
+            return PartRun(archived, out, read_timeseries(out))
         return _run(out, spec, mesh, key, Path(mesh["directory"]), previous)
+
+
+def stored_run(stl: Path, units: str, outlet: str, powder: str, program: Program, level: str,
+               root: Path = RESULTS) -> PartRun | None:
+    """The program's run as it is stored, running none: a current one of results/, else of
+    the archive; else whatever exists (running, failed, or of other inputs or code, with
+    `stale` saying so); None where the program never ran."""
+    spec, mesh, out, key = _prepared(stl, units, outlet, powder, program, level, root)
+    base = archive.for_results(root)
+    places = [out] + ([base / out.relative_to(root)] if base is not None else [])
+    found = [(d, _previous(d)) for d in places]
+    for d, rec in found:
+        if _current(rec, key):
+            return PartRun(rec, d, read_timeseries(d))
+    for d, rec in found:
+        if rec is not None:
+            why = ("" if not rec.complete else
+                   "made by other continuum code" if rec.code_hash != code_hash() else
+                   "made from other inputs (mesh, powder, program or case writers)")
+            series = read_timeseries(d) if (d / "timeseries.csv").exists() else pd.DataFrame(
+                {"t_s": [0.0], "mass_left_fraction_1": [1.0]})
+            return PartRun(rec, d, series, why)
+    return None
 
 
 def _previous(out: Path) -> RunRecord | None:
@@ -216,4 +258,4 @@ def _series(case: Path, spec) -> pd.DataFrame:
     return outputs.downsample(frame)
 
 
-__all__ = ["PartRun", "run_part", "run_dir", "program_slug", "EMPTY_FRACTION", "TRAPPED_ALPHA"]
+__all__ = ["PartRun", "run_part", "stored_run", "run_dir", "program_slug", "EMPTY_FRACTION", "TRAPPED_ALPHA"]

@@ -14,13 +14,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from ..paths import RESULTS
-from ..runs.record import RunRecord, read_timeseries
 from .check import check_and_mesh
 from .program import MAX_PROGRAM_S, Program, parse_program
-from .run import PartRun, run_dir, run_part
+from .run import PartRun, run_part, stored_run
 from .surface import PartRefusal
 
 #: simulated time of every search program per level (the smoke search: 8 x about 1.3 CPU-min)
@@ -87,8 +85,9 @@ def prepare(stl: Path, units: str, outlet: str, level: str, seconds: float | Non
 
 def search_programs(stl: Path, units: str, outlet: str, powder: str, level: str,
                     seconds: float | None = None, only: int | None = None,
-                    root: Path = RESULTS) -> list[PartRun]:
-    """Run the design's programs (or program `only`, 0-based), ranked."""
+                    root: Path = RESULTS, force: bool = False) -> list[PartRun]:
+    """Run the design's programs (or program `only`, 0-based), ranked; `force` runs a
+    program again even where a current run is stored."""
     _, programs = prepare(stl, units, outlet, level, seconds, root)
     if only is not None and not 0 <= only < len(programs):
         raise PartRefusal(f"--search-index = {only}: allowed 0 to {len(programs) - 1}")
@@ -97,26 +96,21 @@ def search_programs(stl: Path, units: str, outlet: str, powder: str, level: str,
         if only is not None and i != only:
             continue
         print(f"[part search {i + 1}/{len(programs)}] {program.name}", flush=True)
-        runs.append(run_part(stl, units, outlet, powder, program, level, root))
+        runs.append(run_part(stl, units, outlet, powder, program, level, root, force))
     return rank(runs)
 
 
-def searched_runs(stl: Path, units: str, outlet: str, level: str, seconds: float | None = None,
-                  root: Path = RESULTS) -> list[PartRun]:
-    """The design's runs as they are in results/ (the report of a search run elsewhere,
-    e.g. by a Slurm array): complete or not, none run here; a program never started is
-    left out and named."""
-    mesh, programs = prepare(stl, units, outlet, level, seconds, root)
-    name = Path(mesh["directory"]).parent.parent.name.removeprefix("part-")
+def searched_runs(stl: Path, units: str, outlet: str, powder: str, level: str,
+                  seconds: float | None = None, root: Path = RESULTS) -> list[PartRun]:
+    """The design's runs as they are stored (the report of a search run elsewhere: by a
+    Slurm array, or in earlier sittings and archived): results/ first, then benchmarks/,
+    complete or not, none run here; a program never started is left out and named."""
+    _, programs = prepare(stl, units, outlet, level, seconds, root)
     runs = []
     for program in programs:
-        out = run_dir(name, level, program, root)
-        try:
-            record = RunRecord.read(out)
-        except (FileNotFoundError, ValueError, TypeError):
+        found = stored_run(stl, units, outlet, powder, program, level, root)
+        if found is None:
             print(f"  not run: {program.name}", flush=True)
-            continue
-        series = read_timeseries(out) if (out / "timeseries.csv").exists() else pd.DataFrame(
-            {"t_s": [0.0], "mass_left_fraction_1": [1.0]})
-        runs.append(PartRun(record, out, series))
+        else:
+            runs.append(found)
     return rank(runs)

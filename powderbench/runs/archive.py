@@ -38,6 +38,8 @@ DECIMATION_RULE = (f"per column, at most {MAX_ROWS} rows: the sample nearest eac
                    "times spaced evenly from the column's first to its last sample (both kept); "
                    "a row is kept when any column keeps it")
 
+#: the scene name of a run of a user's part (powderbench part): results/part-<name>/
+PART_PREFIX = "part-"
 #: the archive root in use; archive_under() moves it for a block (tests)
 _ROOT: list[Path] = [ARCHIVE]
 
@@ -91,6 +93,10 @@ def currency(rec: RunRecord, expected_scene_hash: str | None = None) -> str:
     if rec.code_hash != code:
         return (f"{rec.engine} code changed since the run (commit {rec.commit or 'unknown'}, "
                 f"code hash {rec.code_hash}; now {code})")
+    if rec.scene.startswith(PART_PREFIX):
+        # a part has no scene file: its runner checks the run's inputs hash (mesh, powder,
+        # program, case writers) against the part's own whenever it reads or reuses the run
+        return ""
     if expected_scene_hash is not None:
         if rec.scene_hash != expected_scene_hash:
             return (f"scene changed since the run (scene hash {rec.scene_hash}; now "

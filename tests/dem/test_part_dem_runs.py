@@ -57,3 +57,25 @@ def test_a_finished_run_is_reused(runs):
     again = run_part_dem(UBEND, "mm", "outlet", "in625", _program("upright", -1), "smoke",
                          r.directory.parents[3])
     assert again.record.ended_utc == r.record.ended_utc
+
+
+def test_an_archived_run_is_reused_and_read_back(runs, tmp_path, monkeypatch):
+    """Archived (run.json, timeseries.csv), the DEM run is what a later sitting reads
+    instead of running LIGGGHTS again: the same share left to 1e-12."""
+    from powderbench.part import dem
+    from powderbench.runs import archive
+    r = runs["outlet down"]
+    stored, fresh = tmp_path / "benchmarks", tmp_path / "results"
+    with archive.archive_under(stored):
+        done = archive.archive_run(r.directory, results_root=r.directory.parents[3],
+                                   allow_dirty=True)
+        assert done.action == "archived", done.why
+        assert not any(p.name.endswith((".dump", ".data", ".stl")) for p in stored.rglob("*"))
+        monkeypatch.setattr(archive, "RESULTS", fresh)
+        monkeypatch.setattr(dem, "_run", lambda *a, **k: pytest.fail("ran LIGGGHTS again"))
+        program = _program("outlet down", 1)
+        again = run_part_dem(UBEND, "mm", "outlet", "in625", program, "smoke", fresh)
+        seen = dem.stored_dem(UBEND, "mm", "outlet", "in625", program, "smoke", fresh)
+    assert again.origin == "archive"
+    assert again.fraction_left == pytest.approx(r.fraction_left, rel=1e-12)
+    assert seen is not None and seen.stale == "" and seen.fraction_left == again.fraction_left

@@ -105,3 +105,41 @@ def test_a_current_run_is_reused(drained):
     again = part_run.run_part(REPO / "parts" / "u_bend.stl", "mm", "outlet", "in625", PROGRAM,
                               "smoke", root=root)
     assert again.record.cpu_s == r.record.cpu_s and again.record.ended_utc == r.record.ended_utc
+
+
+def test_an_archived_run_is_reused_and_reported_without_its_fields(drained, tmp_path, monkeypatch):
+    """A run archived (run.json, timeseries.csv: no fields) is what a later sitting's run of
+    the same inputs reads instead of solving, and what the report is made of: the same
+    share left to 1e-12 (the archive keeps the last row), marked as read from the archive,
+    the map's picture named as missing."""
+    from powderbench.runs import archive
+    root, r = drained
+    stored, fresh = tmp_path / "benchmarks", tmp_path / "results"
+    with archive.archive_under(stored):
+        done = archive.archive_run(r.directory, results_root=root, allow_dirty=True)
+        assert done.action == "archived", done.why
+        assert not any(p.suffix in (".png", ".vtk", ".vtu") for p in stored.rglob("*"))
+
+        monkeypatch.setattr(archive, "RESULTS", fresh)
+        monkeypatch.setattr(part_run, "_solve", lambda *a, **k: pytest.fail("solved again"))
+        again = part_run.run_part(REPO / "parts" / "u_bend.stl", "mm", "outlet", "in625",
+                                  PROGRAM, "smoke", root=fresh)
+        seen = part_run.stored_run(REPO / "parts" / "u_bend.stl", "mm", "outlet", "in625",
+                                   PROGRAM, "smoke", root=fresh)
+    assert again.origin == "archive" and again.record.cpu_s == r.record.cpu_s
+    assert again.fraction_left == pytest.approx(r.fraction_left, rel=1e-12, abs=1e-15)
+    assert seen is not None and seen.stale == "" and seen.fraction_left == again.fraction_left
+    report.write_report([again], out=tmp_path / "reports")
+    text = (tmp_path / "reports" / "part-u_bend.md").read_text()
+    assert "archive, " in text and "No map picture for 1 program(s)" in text
+    assert "upright, then over and shaken" in text
+
+
+def test_a_run_of_other_inputs_is_shown_stale(drained, monkeypatch):
+    """stored_run names a stored run made from other inputs (here: a key that is not the run's)
+    stale rather than passing it off as this program's."""
+    root, r = drained
+    monkeypatch.setattr(part_run, "inputs_hash", lambda mesh, spec: "not-the-runs-key")
+    seen = part_run.stored_run(REPO / "parts" / "u_bend.stl", "mm", "outlet", "in625",
+                               PROGRAM, "smoke", root=root)
+    assert seen is not None and seen.stale.startswith("made from other inputs")

@@ -103,20 +103,24 @@ def test_an_outlet_inside_the_bounds_is_refused():
         dem.plan_part_dem(PartSurface("u_bend", moved, "outlet"), 1.5e-3, powder_scene("in625"), PROGRAM)
 
 
-def _fake(name, left):
+def _fake(name, left, origin="run", stale=""):
     from types import SimpleNamespace
     record = SimpleNamespace(extra={"program": {"name": name}, "plan": {"diameter_m": 1.875e-4},
-                                    "reductions": ["r"]}, status="complete", particles=10, cpu_s=60.0)
-    return SimpleNamespace(record=record, fraction_left=left)
+                                    "reductions": ["r"]}, status="complete", particles=10, cpu_s=60.0,
+                             ended_utc="2026-12-25T03:00:00Z", started_utc="", commit="abcdef123")
+    return SimpleNamespace(record=record, fraction_left=left, origin=origin, stale=stale)
 
 
 @pytest.mark.parametrize("dem_best, dem_worst, same", [(0.497, 1.0, True), (1.0, 0.6, False)])
 def test_the_report_says_whether_the_dem_ranks_best_and_worst_alike(dem_best, dem_worst, same):
     from powderbench.part.report import dem_table, dem_verdict
-    checks = [("best", _fake("a", 0.1967), _fake("a", dem_best)),
-              ("worst", _fake("b", 1.0), _fake("b", dem_worst))]
+    checks = [("best", _fake("a", 0.1967), _fake("a", dem_best, origin="archive")),
+              ("worst", _fake("b", 1.0), _fake("b", dem_worst, stale="made by other DEM code"))]
     text = dem_verdict(checks)
     assert text.startswith("The DEM ranks them the same way" if same else "The DEM does not rank")
     assert f"{100 * dem_best:.4g}%" in text and "19.67%" in text
     table = dem_table(checks)
     assert list(table["DEM left"]) == [f"{100 * dem_best:.4g}%", f"{100 * dem_worst:.4g}%"]
+    # where each DEM run was read from, and a stale one never shown as plainly complete
+    assert list(table["DEM made"]) == ["archive, 2026-12-25 at abcdef12", "here, 2026-12-25 at abcdef12"]
+    assert list(table["DEM status"]) == ["complete", "complete (STALE: made by other DEM code)"]
