@@ -66,8 +66,9 @@ def ranking_table(runs) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def pockets_table(run) -> pd.DataFrame:
-    t = run.record.extra.get("trapped") or {}
+def pockets_table(t: dict | None) -> pd.DataFrame:
+    """A map's pockets (trapped.py's or dem_map.py's figures), largest first."""
+    t = t or {}
     return pd.DataFrame([{
         "pocket": i, "cells": p["cells"], "mass (mg)": f"{1e6 * p['mass_kg']:.3g}",
         "centre (mm)": ", ".join(f"{1e3 * c:.2f}" for c in p["centre_m"]),
@@ -119,6 +120,29 @@ def dem_verdict(checks) -> str:
                  + (": the DEM ranks it above the continuum's best" if dem.fraction_left < b else "")
                  + ".")
     return text
+
+
+def dem_map_text(role: str) -> str:
+    return (f"Trapped pockets of {'the best' if role == 'best' else 'this'} program in the DEM: "
+            "its particles left at the end binned into the continuum's cells of the part "
+            "(part/dem_map.py), cells above a solids fraction of 0.1, as the continuum's map:")
+
+
+def _dem_maps(checks, figs: Path) -> list[tuple[str, str, dict, Path]]:
+    """(role, program, map figures, PNG) of each DEM run whose files are here (an archived
+    one has its count of particles left, not where they lie)."""
+    from .dem_map import dem_trapped_map
+    out = []
+    for i, (role, cont, dem) in enumerate(checks, start=1):
+        if dem is None:
+            continue
+        mesh_dir = dem.directory.parents[2] / "mesh" / dem.record.level
+        rho_s = dem.record.extra["plan"]["density_kg_m3"]
+        png = figs / f"dem_trapped_{i}.png"
+        found = dem_trapped_map(dem.directory, mesh_dir, rho_s, png)
+        if found is not None:
+            out.append((role, cont.record.extra["program"]["name"], found, png))
+    return out
 
 
 def mass_figure(runs, png: Path, checks=()) -> Path:
@@ -174,7 +198,11 @@ def write_report(runs, out: Path = REPORTS, checks=()) -> Path:
         lead += (f" Best: '{best.record.extra['program']['name']}' leaves {_pct(best.fraction_left)}; "
                  f"worst: '{worst.record.extra['program']['name']}' leaves {_pct(worst.fraction_left)}.")
     ranking, models = ranking_table(runs), models_table(best)
-    pockets = pockets_table(best)
+    pockets = pockets_table(best.record.extra.get("trapped"))
+    dem_maps = _dem_maps(checks, figs)
+    figures += [(f"DEM, {role}: {prog}: where the powder stays", png) for role, prog, _, png in dem_maps]
+    dem_best, dem_role = next(((m, role) for role, _, m, _ in dem_maps
+                               if role in ("best", "this program")), (None, ""))
     md = [f"# powderbench part: {name}", "", lead, "", "## Programs, best first", "",
           markdown_table(ranking), "", "## Trapped pockets of the best program", ""]
     md += [markdown_table(pockets) if len(pockets) else "none above alpha 0.1", ""]
@@ -183,6 +211,8 @@ def write_report(runs, out: Path = REPORTS, checks=()) -> Path:
                "Reductions of the DEM runs: "
                + "; ".join(next(d for _, _, d in checks if d).record.extra["reductions"])
                if any(d for _, _, d in checks) else "", ""]
+        if dem_best is not None:
+            md += [dem_map_text(dem_role), "", markdown_table(pockets_table(dem_best)), ""]
     md += ["## Models", "", markdown_table(models), "", "## Known limits", ""]
     md += [f"- {x}" for x in LIMITS] + ["", "## Figures", ""]
     md += markdown_figures(figures, f"figures/{name}") + ([no_map, ""] if no_map else [])
@@ -203,6 +233,9 @@ def write_report(runs, out: Path = REPORTS, checks=()) -> Path:
         dems = [d for _, _, d in checks if d]
         if dems:
             h.append("<p>Reductions: " + html.escape("; ".join(dems[0].record.extra["reductions"])) + "</p>")
+        if dem_best is not None:
+            h.append(f"<p>{html.escape(dem_map_text(dem_role))}</p>")
+            h.append(html_table(pockets_table(dem_best), "DEM cells above alpha 0.1 joined by shared faces"))
     h.append(html_gallery(figures))
     if no_map:
         h.append(f"<p>{html.escape(no_map)}</p>")

@@ -55,23 +55,27 @@ def trapped_map(case: Path, out: Path, rho_s: float) -> dict:
     last = times[-1].name
     centres, volumes = cell_geometry(case, last)
     alpha = _internal(case / last / "alpha.particles", len(volumes))
+    run_utility(["foamToVTK", "-time", last, "-fields", "(alpha.particles)"], case, "foamToVTK")
+    vtk = sorted((case / "VTK").glob(f"*_{last}.vtk")) + sorted((case / "VTK").glob("*.vtm"))
+    png = out / "trapped.png"
+    summary = summarise(centres, alpha, rho_s * alpha * volumes, case)
+    draw(centres, alpha, alpha > TRAPPED_ALPHA, png, f"t = {float(last):g} s")
+    return {"time_s": float(last), **summary, "png": png.name,
+            "vtk": [str(p.relative_to(out)) for p in vtk]}
+
+
+def summarise(centres: np.ndarray, alpha: np.ndarray, mass: np.ndarray, case: Path) -> dict:
+    """The map's figures from a solids fraction and mass per cell of the case's mesh."""
     trapped = alpha > TRAPPED_ALPHA
-    mass = rho_s * alpha * volumes
     found = pockets(trapped, case)
     listed = [{"cells": int(len(p)), "mass_kg": float(mass[p].sum()),
                "centre_m": [float(c) for c in np.average(centres[p], axis=0, weights=mass[p])],
                "lowest_m": [float(c) for c in centres[p].min(axis=0)],
                "highest_m": [float(c) for c in centres[p].max(axis=0)]}
               for p in found[:MAX_POCKETS]]
-    run_utility(["foamToVTK", "-time", last, "-fields", "(alpha.particles)"], case, "foamToVTK")
-    vtk = sorted((case / "VTK").glob(f"*_{last}.vtk")) + sorted((case / "VTK").glob("*.vtm"))
-    png = out / "trapped.png"
-    draw(centres, alpha, trapped, png, f"t = {float(last):g} s")
-    return {"time_s": float(last), "alpha_threshold": TRAPPED_ALPHA,
-            "trapped_cells": int(trapped.sum()), "cells": int(len(alpha)),
-            "trapped_mass_kg": float(mass[trapped].sum()),
-            "mass_left_kg": float(mass.sum()), "pockets": listed, "pocket_count": len(found),
-            "png": png.name, "vtk": [str(p.relative_to(out)) for p in vtk]}
+    return {"alpha_threshold": TRAPPED_ALPHA, "trapped_cells": int(trapped.sum()),
+            "cells": int(len(alpha)), "trapped_mass_kg": float(mass[trapped].sum()),
+            "mass_left_kg": float(mass.sum()), "pockets": listed, "pocket_count": len(found)}
 
 
 def draw(centres: np.ndarray, alpha: np.ndarray, trapped: np.ndarray, png: Path,

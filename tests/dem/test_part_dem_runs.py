@@ -2,6 +2,8 @@
 example (1.5 mm channels, its outlet at the top of one leg) at the smoke level, 6,242
 particles of 187.5 um, settled 0.05 s with the outlet closed, then 0.02 s of a program.
 About 2 minutes on one core."""
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -11,6 +13,8 @@ from powderbench.part.program import parse_program
 from powderbench.paths import REPO
 
 UBEND = REPO / "parts" / "u_bend.stl"
+#: IN625's solid density (scenes/hall_in625.toml), the map's mass per solid volume
+RHO_IN625 = 8501.2
 
 
 def _program(name, gravity_y):
@@ -79,3 +83,36 @@ def test_an_archived_run_is_reused_and_read_back(runs, tmp_path, monkeypatch):
     assert again.origin == "archive"
     assert again.fraction_left == pytest.approx(r.fraction_left, rel=1e-12)
     assert seen is not None and seen.stale == "" and seen.fraction_left == again.fraction_left
+
+
+@pytest.fixture(scope="module")
+def mesh_dir(runs):
+    from powderbench.part.check import check_and_mesh
+    root = runs["upright"].directory.parents[3]
+    return Path(check_and_mesh(UBEND, "mm", "outlet", "smoke", root)["directory"])
+
+
+def test_the_dem_map_bins_every_particle_left_into_the_parts_cells(runs, mesh_dir, tmp_path):
+    """The DEM's map (part/dem_map.py) holds every particle left: its mass is the run's own
+    count times a particle's mass (to 1e-9: a sum of the same numbers), so a map can
+    neither lose nor invent powder; held upright, the settled fill is one body over most of
+    the cavity's 405 cells, turned over it leaves cells empty."""
+    from powderbench.part.dem_map import dem_trapped_map
+    from powderbench.part.report import _dem_maps
+    maps = {}
+    for name, r in runs.items():
+        maps[name] = dem_trapped_map(r.directory, mesh_dir, RHO_IN625, tmp_path / f"{name}.png")
+        m = maps[name]
+        left = r.series.particles_in_box_1.iloc[-1]
+        assert m["particles_left"] == left and m["cells"] == 405
+        assert m["mass_left_kg"] == pytest.approx(r.series.mass_in_domain_kg.iloc[-1], rel=1e-9)
+        assert (tmp_path / f"{name}.png").stat().st_size > 10_000
+    # measured: upright 294 cells, one pocket with 99.8% of the mass (the cells along the
+    # walls and the settled column's top hold less than 0.1); outlet down 283 in 3 pockets
+    up = maps["upright"]
+    assert up["trapped_cells"] > 0.7 * 405
+    assert up["pockets"][0]["mass_kg"] > 0.99 * up["mass_left_kg"]
+    assert maps["outlet down"]["trapped_cells"] < maps["upright"]["trapped_cells"]
+    found = _dem_maps([("best", runs["upright"], runs["upright"])], tmp_path)
+    assert [(role, m["trapped_cells"]) for role, _, m, _ in found] == \
+        [("best", maps["upright"]["trapped_cells"])]
