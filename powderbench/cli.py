@@ -514,6 +514,7 @@ def cmd_part(args: argparse.Namespace) -> int:
     from .part.surface import PartRefusal
     from .scenes.errors import SceneError
     try:
+        regions = _part_regions(args)
         if args.search and args.executor == "slurm":
             return _part_search_on_slurm(args)
         if args.search and args.report_only:
@@ -569,9 +570,19 @@ def cmd_part(args: argparse.Namespace) -> int:
                      f"{100 * cont.fraction_left:.4g}%), {d.record.particles} particles, "
                      f"{d.record.cpu_s / 60:.2f} CPU-min" if d else "not run"))
     if args.search_index is None:
-        print(f"wrote {report.write_report(runs, checks=checks)}")
+        print(f"wrote {report.write_report(runs, checks=checks, regions=regions)}")
     return 0 if all(r.record.status == "complete" for r in runs) and \
         all(d and d.record.status == "complete" for _, _, d in checks) else 1
+
+
+def _part_regions(args: argparse.Namespace) -> list:
+    """--region boxes parsed and checked against the part's bounds before any run."""
+    from .part.check import check_and_mesh
+    from .part.regions import check_regions, parse_region
+    regions = [parse_region(text, args.units) for text in args.region]
+    if regions:
+        check_regions(regions, check_and_mesh(args.part, args.units, args.outlet, args.level)["bounds_m"])
+    return regions
 
 
 def _part_search_on_slurm(args: argparse.Namespace) -> int:
@@ -590,7 +601,9 @@ def _part_search_on_slurm(args: argparse.Namespace) -> int:
     tasks = [Task(python_argv("part", *common, "--search-index", str(i)), name, "continuum",
                   level=args.level) for i in range(len(programs))]
     return submit_and_tell(tasks, args.level, f"pb-{name}", options_from(args),
-                           python_argv("part", *common, "--report-only"), args.wait)
+                           python_argv("part", *common, "--report-only",
+                                       *[a for text in args.region for a in ("--region", text)]),
+                           args.wait)
 
 
 def cmd_view(args: argparse.Namespace) -> int:
@@ -939,6 +952,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also run the program in the DEM on the reduced part (with --search: the "
                         "best, the worst and the best without vibration), locally; with "
                         "--search --report-only, report the DEM runs in results/")
+    p.add_argument("--region", action="append", default=[], metavar="NAME=x0,y0,z0,x1,y1,z1",
+                   help="a named box of the part (in --units): the report gives the share of its "
+                        "fill each program leaves there, in both engines (repeatable)")
     p.add_argument("--force", action="store_true",
                    help="run again even if a current run is stored (results/ or benchmarks/): "
                         "remakes the fields, and so the map, of an archived run")

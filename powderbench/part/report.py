@@ -145,6 +145,34 @@ def _dem_maps(checks, figs: Path) -> list[tuple[str, str, dict, Path]]:
     return out
 
 
+def regions_table(runs, checks, regions) -> pd.DataFrame:
+    """Each named region's share of its fill left, per program and engine (regions.py); a
+    run without its files here (read from the archive) says so."""
+    from .regions import continuum_shares, dem_shares
+    dems = {id(c): (role, d) for role, c, d in checks if d is not None}
+    rows = []
+    for r in rank(runs):
+        name = r.record.extra["program"]["name"]
+        engines = [("continuum", r, continuum_shares(r.directory, regions))]
+        if id(r) in dems:
+            role, d = dems[id(r)]
+            engines.append((f"DEM ({role})", d, dem_shares(d.directory, regions)))
+        for engine, run, shares in engines:
+            row = {"program": name, "engine": engine, "whole part": _pct(run.fraction_left)}
+            for reg in regions:
+                value = None if shares is None else shares[reg.name]
+                row[reg.name] = ("no fields here (archived run)" if shares is None else
+                                 "-" if value is None else _pct(value))
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+REGIONS_TEXT = ("Share of each named region's fill left at the end (--region; the continuum's "
+                "solids in the cells whose centres lie in the box, the DEM's particles: "
+                "part/regions.py; the DEM's start is its fill before settling, so settling into "
+                "a region shows above 100%).")
+
+
 def mass_figure(runs, png: Path, checks=()) -> Path:
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
@@ -166,7 +194,7 @@ def mass_figure(runs, png: Path, checks=()) -> Path:
     return png
 
 
-def write_report(runs, out: Path = REPORTS, checks=()) -> Path:
+def write_report(runs, out: Path = REPORTS, checks=(), regions=()) -> Path:
     ordered = rank(runs)
     name = ordered[0].record.scene           # part-<name>
     figs = out / "figures" / name
@@ -206,6 +234,9 @@ def write_report(runs, out: Path = REPORTS, checks=()) -> Path:
     md = [f"# powderbench part: {name}", "", lead, "", "## Programs, best first", "",
           markdown_table(ranking), "", "## Trapped pockets of the best program", ""]
     md += [markdown_table(pockets) if len(pockets) else "none above alpha 0.1", ""]
+    where = regions_table(runs, checks, regions) if regions else None
+    if where is not None:
+        md += ["## Named regions", "", REGIONS_TEXT, "", markdown_table(where), ""]
     if checks:
         md += ["## DEM cross-check", "", dem_verdict(checks), "", markdown_table(dem_table(checks)), "",
                "Reductions of the DEM runs: "
@@ -227,6 +258,8 @@ def write_report(runs, out: Path = REPORTS, checks=()) -> Path:
     h.append("<h2>Trapped pockets of the best program</h2>")
     h.append(html_table(pockets, "cells above alpha 0.1 joined by shared faces") if len(pockets)
              else "<p>none above alpha 0.1</p>")
+    if where is not None:
+        h.append("<h2>Named regions</h2>" + html_table(where, REGIONS_TEXT))
     if checks:
         h.append("<h2>DEM cross-check</h2><p>" + html.escape(dem_verdict(checks)) + "</p>")
         h.append(html_table(dem_table(checks), "the same cavity and program in LIGGGHTS (part/dem.py)"))

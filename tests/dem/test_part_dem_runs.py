@@ -116,3 +116,20 @@ def test_the_dem_map_bins_every_particle_left_into_the_parts_cells(runs, mesh_di
     found = _dem_maps([("best", runs["upright"], runs["upright"])], tmp_path)
     assert [(role, m["trapped_cells"]) for role, _, m, _ in found] == \
         [("best", maps["upright"]["trapped_cells"])]
+
+
+def test_region_shares_of_the_real_dem_runs(runs):
+    """--region in the DEM (part/regions.py): held upright no particle moves out of the
+    cavity's box (exactly 1); turned over, the whole box's share is the run's own count
+    ratio (exact), and the open leg, whose column falls out through the outlet, keeps less
+    of its fill than the closed leg, which hangs from the bend."""
+    from powderbench.part.regions import dem_shares, parse_region
+    whole = parse_region("whole=-1,-1,-1,9,11,3", "mm")
+    closed, open_leg = (parse_region(t, "mm") for t in ("closed=0,1.5,0,1.5,9,1.5", "open=6,1.5,0,7.5,9,1.5"))
+    up = dem_shares(runs["upright"].directory, [whole])
+    assert up["whole"] == 1.0
+    down = dem_shares(runs["outlet down"].directory, [whole, closed, open_leg])
+    assert down["whole"] == runs["outlet down"].fraction_left
+    # measured at 0.02 s: whole 90.1%, open leg 97.0%, closed leg 131.6% (the settling
+    # column packs grains into the closed leg from the bend)
+    assert down["open"] < down["closed"]

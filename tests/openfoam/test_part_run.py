@@ -143,3 +143,23 @@ def test_a_run_of_other_inputs_is_shown_stale(drained, monkeypatch):
     seen = part_run.stored_run(REPO / "parts" / "u_bend.stl", "mm", "outlet", "in625",
                                PROGRAM, "smoke", root=root)
     assert seen is not None and seen.stale.startswith("made from other inputs")
+
+
+def test_region_shares_of_the_real_run(drained, tmp_path):
+    """--region (part/regions.py) on the drained U-bend: a box around the whole cavity
+    leaves the run's own share (Eq 24 over the same cells, to 1e-6), the legs and bend
+    together hold it all, and the report has the table."""
+    from powderbench.part.regions import continuum_shares, parse_region
+    _, r = drained
+    whole = parse_region("whole=-1,-1,-1,9,11,3", "mm")
+    legs = [parse_region(t, "mm") for t in ("closed leg=0,1.5,0,1.5,9,1.5", "bend=0,0,0,7.5,1.5,1.5",
+                                             "open leg=6,1.5,0,7.5,9,1.5")]
+    shares = continuum_shares(r.directory, [whole, *legs])
+    assert shares["whole"] == pytest.approx(r.fraction_left, rel=1e-6)
+    # the fill is uniform, so the three parts' shares weighted by their cells (135 each of
+    # the 405: 5 cubes of 27 each, the bend's corner cubes in the bend) make the whole
+    filled = {"closed leg": 5 * 27, "bend": 5 * 27, "open leg": 5 * 27}
+    assert sum(shares[k] * n for k, n in filled.items()) / 405 == pytest.approx(shares["whole"], rel=1e-6)
+    report.write_report([r], out=tmp_path, regions=[whole, *legs])
+    text = (tmp_path / "part-u_bend.md").read_text()
+    assert "## Named regions" in text and "closed leg" in text

@@ -150,3 +150,30 @@ def test_a_tilted_channel_far_from_the_origin_keeps_its_three_cells():
     thin = check_thickness(part, "smoke", PART_LEVELS_M["smoke"], PART_LEVELS_M)
     assert thin == pytest.approx(1.5e-3, rel=1e-4)
     assert contains(part, thickness_m(part)[2]) and not contains(part, np.array([0.0, 0.0, 0.0]))
+
+
+@pytest.mark.parametrize("text, says", [
+    ("branch", "allowed NAME=x0,y0,z0,x1,y1,z1 in mm"),
+    ("=5,4,0,8,5,1", "allowed NAME="),
+    ("branch=5,4,0,8,5", "allowed NAME="),
+    ("branch=5,4,0,8,five,1", "a corner is not a number"),
+    ("branch=8,4,0,5,5,1", "its box is empty"),
+])
+def test_a_malformed_region_is_refused_with_what_is_allowed(text, says):
+    from powderbench.part.regions import parse_region
+    with pytest.raises(PartRefusal, match=f"--region = {text!r}") as err:
+        parse_region(text, "mm")
+    assert says in str(err.value)
+
+
+def test_a_region_is_taken_in_the_parts_units_and_one_outside_the_part_is_refused():
+    from powderbench.part.regions import check_regions, parse_region
+    branch = parse_region("dead-end branch=5,4,0,8,5,1", "mm")
+    assert branch.name == "dead-end branch"
+    assert branch.lo_m == pytest.approx((5e-3, 4e-3, 0.0)) and branch.hi_m == pytest.approx((8e-3, 5e-3, 1e-3))
+    bounds = [[0.0, 0.0, 0.0], [8e-3, 7e-3, 1e-3]]          # the lattice's
+    check_regions([branch], bounds)
+    with pytest.raises(PartRefusal, match=r"lies outside the part \(\(0, 0, 0\) mm to \(8, 7, 1\) mm\)"):
+        check_regions([parse_region("far=9,0,0,10,1,1", "mm")], bounds)
+    inside = branch.holds(np.array([[6e-3, 4.5e-3, 0.5e-3], [4e-3, 4.5e-3, 0.5e-3]]))
+    assert inside.tolist() == [True, False]
