@@ -510,6 +510,7 @@ def cmd_part_mesh(args: argparse.Namespace) -> int:
 def cmd_part(args: argparse.Namespace) -> int:
     """A part drained under a program (or the search's programs): reports/part-<name>.html."""
     from .part import report, run as part_run, search
+    from .part.archiving import archive_done
     from .part.program import load_program
     from .part.surface import PartRefusal
     from .scenes.errors import SceneError
@@ -523,11 +524,14 @@ def cmd_part(args: argparse.Namespace) -> int:
         elif args.search:
             runs = search.search_programs(args.part, args.units, args.outlet, args.powder,
                                           args.level, args.search_seconds, args.search_index,
-                                          force=args.force)
+                                          force=args.force, keep=args.archive)
         elif args.program:
             program = load_program(args.program)
             runs = [part_run.run_part(args.part, args.units, args.outlet, args.powder,
                                       program, args.level, force=args.force)]
+            said = archive_done(runs[0]) if args.archive else ""
+            if said:
+                print(said)
         else:
             _complain("REFUSED give --program PROGRAM.toml (parts/programs/ has examples) or --search")
             return 2
@@ -565,10 +569,13 @@ def cmd_part(args: argparse.Namespace) -> int:
             _complain("interrupted: the DEM cross-check reruns its unfinished program from its fill")
             return 130
         for role, cont, d in checks:
+            said = archive_done(d) if args.archive and d is not None else ""
             print(f"DEM, {role}: {cont.record.extra['program']['name']}: "
                   + (f"{d.record.status}, {100 * d.fraction_left:.4g}% left (continuum "
                      f"{100 * cont.fraction_left:.4g}%), {d.record.particles} particles, "
                      f"{d.record.cpu_s / 60:.2f} CPU-min" if d else "not run"))
+            if said:
+                print(f"  {said}")
     if args.search_index is None:
         print(f"wrote {report.write_report(runs, checks=checks, regions=regions)}")
     return 0 if all(r.record.status == "complete" for r in runs) and \
@@ -598,6 +605,8 @@ def _part_search_on_slurm(args: argparse.Namespace) -> int:
               "--powder", args.powder, "--level", args.level, "--search"]
     if args.search_seconds is not None:
         common += ["--search-seconds", repr(args.search_seconds)]
+    if args.archive:
+        common.append("--archive")
     tasks = [Task(python_argv("part", *common, "--search-index", str(i)), name, "continuum",
                   level=args.level) for i in range(len(programs))]
     return submit_and_tell(tasks, args.level, f"pb-{name}", options_from(args),
@@ -952,6 +961,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also run the program in the DEM on the reduced part (with --search: the "
                         "best, the worst and the best without vibration), locally; with "
                         "--search --report-only, report the DEM runs in results/")
+    p.add_argument("--archive", action="store_true",
+                   help="copy each complete run into benchmarks/ as it finishes (a search that "
+                        "spans sittings keeps each sitting's runs; commit benchmarks/ after it)")
     p.add_argument("--region", action="append", default=[], metavar="NAME=x0,y0,z0,x1,y1,z1",
                    help="a named box of the part (in --units): the report gives the share of its "
                         "fill each program leaves there, in both engines (repeatable)")

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..paths import RESULTS
+from .archiving import archive_done
 from .check import check_and_mesh
 from .program import MAX_PROGRAM_S, Program, parse_program
 from .run import PartRun, run_part, stored_run
@@ -85,9 +86,11 @@ def prepare(stl: Path, units: str, outlet: str, level: str, seconds: float | Non
 
 def search_programs(stl: Path, units: str, outlet: str, powder: str, level: str,
                     seconds: float | None = None, only: int | None = None,
-                    root: Path = RESULTS, force: bool = False) -> list[PartRun]:
+                    root: Path = RESULTS, force: bool = False,
+                    keep: bool = False) -> list[PartRun]:
     """Run the design's programs (or program `only`, 0-based), ranked; `force` runs a
-    program again even where a current run is stored."""
+    program again even where a current run is stored, `keep` archives each as it finishes
+    (archiving.py)."""
     _, programs = prepare(stl, units, outlet, level, seconds, root)
     if only is not None and not 0 <= only < len(programs):
         raise PartRefusal(f"--search-index = {only}: allowed 0 to {len(programs) - 1}")
@@ -97,6 +100,9 @@ def search_programs(stl: Path, units: str, outlet: str, powder: str, level: str,
             continue
         print(f"[part search {i + 1}/{len(programs)}] {program.name}", flush=True)
         runs.append(run_part(stl, units, outlet, powder, program, level, root, force))
+        said = archive_done(runs[-1]) if keep else ""
+        if said:
+            print(f"  {said}", flush=True)
     return rank(runs)
 
 

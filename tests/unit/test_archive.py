@@ -361,3 +361,29 @@ def test_a_run_of_the_current_variant_is_current_without_a_file_hash():
     assert archive.currency(rec) == ""
     rec.scene_hash = "0000000000000000"
     assert "no scene-file hash" in archive.currency(rec)
+
+
+# ------------------------------------------------------------------- part runs
+def test_a_part_run_is_archived_by_its_code_alone_and_as_it_finishes(tmp_path, monkeypatch):
+    """A part (powderbench part) has no scene file: its run is current while its engine's
+    code is (the part runner checks its inputs hash on reuse), stale once that code is
+    not; `--archive` (part/archiving.py) archives a complete run of results/ as it
+    finishes and leaves one of another results root, or an unfinished one, alone."""
+    from powderbench.part.archiving import archive_done
+    from powderbench.part.run import PartRun
+    results, stored = tmp_path / "results", tmp_path / "benchmarks"
+    monkeypatch.setattr(archive, "RESULTS", results)
+    monkeypatch.setattr("powderbench.part.archiving.RESULTS", results)
+    part = dict(scene="part-lattice", scene_hash="inputs-key", variant="still-0123abcd")
+    assert archive.currency(_stamped(**part)) == ""
+    assert "dem code changed" in archive.currency(_stamped(code_hash="older", **part))
+    done = _put(results, _stamped(**part))
+    elsewhere = _put(tmp_path / "own-root", _stamped(**part))
+    running = _put(results, _stamped(status="running", **{**part, "variant": "other-4567cdef"}))
+    with archive.archive_under(stored):
+        said = archive_done(PartRun(RunRecord.read(done), done, pd.DataFrame()))
+        assert said.startswith("archived ") and said.endswith("still-0123abcd")
+        assert (stored / "part-lattice" / "dem" / "smoke" / "still-0123abcd" / "run.json").is_file()
+        assert archive_done(PartRun(RunRecord.read(elsewhere), elsewhere, pd.DataFrame())) == ""
+        assert archive_done(PartRun(RunRecord.read(running), running, pd.DataFrame())) == ""
+        assert archive_done(PartRun(RunRecord.read(done), done, pd.DataFrame())).startswith("unchanged")
