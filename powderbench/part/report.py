@@ -161,7 +161,7 @@ def regions_table(runs, checks, regions) -> pd.DataFrame:
             row = {"program": name, "engine": engine, "whole part": _pct(run.fraction_left)}
             for reg in regions:
                 value = None if shares is None else shares[reg.name]
-                row[reg.name] = ("no fields here (archived run)" if shares is None else
+                row[reg.name] = ("no fields here (archived or unfinished run)" if shares is None else
                                  "-" if value is None else _pct(value))
             rows.append(row)
     return pd.DataFrame(rows)
@@ -214,6 +214,13 @@ def write_report(runs, out: Path = REPORTS, checks=(), regions=()) -> Path:
     no_map = (f"No map picture for {len(unmapped)} program(s) read from the archive without "
               f"their fields ({'; '.join(unmapped)}): the same command with `--force` runs them "
               "again and remakes them." if unmapped else "")
+    unmapped_dem = [c.record.extra["program"]["name"] for _, c, d in checks
+                    if d is not None and not (d.directory / "final.dump").is_file()]
+    if unmapped_dem:
+        no_map += (" " if no_map else "") + (
+            f"No DEM map for {len(unmapped_dem)} DEM run(s) read from the archive "
+            f"({'; '.join(unmapped_dem)}): the archive keeps their count of particles left, not "
+            "where the particles lie.")
     best, worst = ordered[0], ordered[-1]
     mesh = best.record.extra["mesh"]
     cpu_min = sum(r.record.cpu_s for r in runs) / 60
