@@ -125,7 +125,9 @@ def run(cmd: list[str], cwd: Path, log_path: Path, *, append: bool = False,
         on_tick: Callable[[], object] | None = None, tick_s: float = 0.5,
         watchdog_s: float | None = None) -> Outcome:
     """Run `cmd` in `cwd` with its output in `log_path`; every `tick_s` sample its memory
-    and call `on_tick`. Progress is whatever `on_tick` returns (None: the log's size):
+    and call `on_tick`. Progress is whatever `on_tick` returns (None: the sizes of the log
+    and of the files directly in `cwd`, so that a solver printing rarely but writing its own
+    outputs, e.g. the part DEM's left.txt between thermo lines minutes apart, is alive):
     when it has not changed for `watchdog_s` (default WATCHDOG_S) the process group is stopped and the
     outcome says `stalled`. An exception in the caller (Ctrl-C, SIGTERM turned into
     KeyboardInterrupt) stops the group and propagates."""
@@ -141,7 +143,7 @@ def run(cmd: list[str], cwd: Path, log_path: Path, *, append: bool = False,
             while proc.poll() is None:
                 peak = max(peak, peak_rss_MiB(descendants(proc.pid)))
                 ticked = on_tick() if on_tick else None
-                now_marker = ticked if ticked is not None else _size(log_path)
+                now_marker = ticked if ticked is not None else _written(cwd, log_path)
                 if now_marker != marker:
                     marker, changed = now_marker, time.monotonic()
                 elif time.monotonic() - changed > watchdog_s:
@@ -162,6 +164,15 @@ def _size(path: Path) -> int:
         return path.stat().st_size
     except OSError:
         return 0
+
+
+def _written(cwd: Path, log_path: Path) -> tuple[int, int]:
+    """The log's size and the total size of the regular files directly in `cwd`."""
+    try:
+        files = sum(_size(p) for p in Path(cwd).iterdir() if p.is_file())
+    except OSError:
+        files = 0
+    return _size(log_path), files
 
 
 #: powderbench commands started by run_child and not yet ended

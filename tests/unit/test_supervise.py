@@ -142,3 +142,13 @@ def test_an_interrupted_study_asks_its_child_to_stop(tmp_path):
         supervise.run_child([PY, "-c", child], tmp_path, grace_s=10)
     timer.cancel()
     assert marker.read_text() == "term"
+
+
+def test_a_process_writing_its_own_outputs_is_alive_though_its_log_is_silent(tmp_path):
+    # the part DEM prints a thermo line every 1/5 of a step (minutes apart on a loaded
+    # machine: a lattice run was stopped so) but appends to left.txt in its folder every
+    # 1/100: without on_tick, growth of a file in cwd is progress too
+    code = ("import time\nfor i in range(25):\n"
+            "    open('left.txt', 'a').write(f'{i}\\n'); time.sleep(0.1)")
+    out = supervise.run([PY, "-c", code], tmp_path, tmp_path / "log", tick_s=0.05, watchdog_s=1.0)
+    assert not out.stalled and out.returncode == 0
