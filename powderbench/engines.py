@@ -110,6 +110,12 @@ class Engine:
     def code_hash(self) -> str:
         raise NotImplementedError
 
+    def input_manifest(self, scene: Scene, record: RunRecord) -> dict:
+        """The input manifest (runs/manifest.py) that the code checked out now writes for
+        the run `record` of `scene`: its inputs written again into a scratch folder, with the
+        values the run derived mid-run (record.inputs["derived"]), and nothing run."""
+        raise NotImplementedError(f"engine {self.name}: no input manifest")
+
     def not_applicable(self, scene: Scene) -> str | None:
         """Why the engine has no valid model of this scene; None where it has one."""
         return None

@@ -85,6 +85,12 @@ class AnalyticEngine(Engine):
     def size(self, record: RunRecord) -> float:
         return math.nan
 
+    def variant_scenes(self, scene: Scene):
+        return _variants(scene)
+
+    def input_manifest(self, scene, record):
+        return _manifest(scene, record.level)
+
 
 def _variants(scene: Scene) -> list[tuple[str, Scene]]:
     if scene.sweep is None:
@@ -123,8 +129,27 @@ def _run_one(scene: Scene, scene_name: str, level: str, variant: str | None) -> 
     record.extra = {"law": law.name, "C": law.params["C"], "k": law.params["k"],
                     "rate_kg_s": rate_kg_s, "initial_mass_kg": m0}
     record.wall_s, record.cpu_s = time.monotonic() - t0, time.process_time() - cpu0
+    record.inputs = _manifest(scene, level)
     record.write(out)
     return record
+
+
+def _law_inputs(scene: Scene, level: str) -> dict:
+    """The scene values the run uses, as the law reads them: its input."""
+    law = beverloo.law(scene)
+    depth = getattr(scene.geometry, "depth_m", 1.0) if law.exponent == 1.5 else 1.0
+    return {"law": law.name, "formula": law.formula(), "params": law.params,
+            "rate_kg_s": law.rate() * depth, "initial_mass_kg": scene.fill.mass_kg,
+            "simulated_time_s": scene.levels[level].simulated_time_s, "points": RATE_POINTS}
+
+
+def _manifest(scene: Scene, level: str) -> dict:
+    import json
+
+    from ..runs import manifest
+    values = json.dumps(_law_inputs(scene, level), sort_keys=True, default=str).encode()
+    return manifest.build({"law-inputs.json": manifest.content_hash(values)}, [], {},
+                          {"packages": {}, "sources": {}}, 1, scene)
 
 
 ENGINE = AnalyticEngine()

@@ -93,6 +93,12 @@ class ContinuumEngine(Engine):
         from . import runner
         return runner.code_hash()
 
+    def input_manifest(self, scene, record):
+        from . import inputs
+        spec = inputs.case_spec(scene, record.level, record.variant,
+                                record.extra.get("vibration_model"), record.mpi_ranks)
+        return inputs.build_manifest(spec, record.inputs.get("derived", {}))
+
     def bounds(self, record: RunRecord, alpha_max: float) -> tuple[bool, str]:
         b = record.extra.get("bounds") or {}
         if not b:

@@ -16,6 +16,10 @@ import pandas as pd
 from ..runs.measures import bed_height_m
 
 MAX_TIMESERIES_ROWS = 400
+#: the version of what these readers make of a case's output (timeseries.csv, the bounds,
+#: the mass balance): part of a run's currency (runs/manifest.py); raise it with any change
+#: that alters what they read out of the same solver output
+READER_VERSION = 1
 
 
 def time_folders(root: Path) -> list[Path]:

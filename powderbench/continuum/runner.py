@@ -24,6 +24,7 @@ from ..scenes import Scene, scene_hash, select_models
 from ..scenes.overrides import sweep_runs, vibrations_of
 from ..scenes.geometry import ConicalFunnel, SlotHopper, VibratedBox, WavyDuct
 from . import outputs
+from . import inputs
 from .case import CaseSpec, _slices, write_case, write_drain_stop, write_fill
 from .foam import fatal_message, foam_command, run_utility, solver_version
 from .mesh import UnsupportedGeometry, mesh_plan
@@ -183,14 +184,11 @@ def run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int =
 
 def _run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int,
                  force: bool) -> RunRecord:
-    level = scene.levels[level_name]
     sel = select_models(variant.scene)
     out = run_dir(scene.name, "continuum", level_name, variant.name)
     case = out / "case"
-    spec = CaseSpec(name=variant.name or scene.name, scene=variant.scene, level=level,
-                    selection=sel, mesh=mesh_plan(variant.scene, level),
-                    vibration_model=variant.vibration_model, end_time_s=level.simulated_time_s,
-                    hopper_floor_m=fill_floor_m(variant.scene), mpi_ranks=np_ranks)
+    spec = inputs.case_spec(variant.scene, level_name, variant.name, variant.vibration_model,
+                            np_ranks)
     record = RunRecord(scene=scene.name, scene_hash=scene_hash(variant.scene), engine="continuum",
                        engine_version=solver_version(), level=level_name, code_hash=code_hash(),
                        variant=variant.name, cells=spec.mesh.cell_count(), mpi_ranks=np_ranks,
@@ -201,18 +199,19 @@ def _run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int,
     if variant.vibration_model:
         record.extra["vibration_model"] = variant.vibration_model
     previous = _previous(out)
-    if previous and previous.complete and not force and _same(previous, record):
+    if previous and previous.complete and not force and _same(previous, record, variant.scene):
         return previous
-    archived = None if force else archive.reuse(out, lambda rec: _same(rec, record))
+    archived = None if force else archive.reuse(out, lambda rec: _same(rec, record, variant.scene))
     if archived is not None:
         return archived
     resume = (previous is not None and previous.status in ("interrupted", "running")
-              and _same(previous, record) and case.exists() and not force)
+              and _same(previous, record, variant.scene) and case.exists() and not force)
     cpu0 = children_cpu_s()
     wall0 = time.monotonic()
     if resume:
         record.extra = previous.extra
         record.wall_s, record.cpu_s = previous.wall_s, previous.cpu_s
+        record.inputs = previous.inputs
         record.started_utc = previous.started_utc
         # the solver restarts from the latest written time (startFrom latestTime); what the
         # killed run's function objects wrote from that time on is recomputed
@@ -228,6 +227,8 @@ def _run_variant(scene: Scene, level_name: str, variant: Variant, np_ranks: int,
         top, floor, m0 = plan_fill(case, spec)
         write_fill(case, spec, top, floor)
         write_drain_stop(case, spec, m0)
+        record.inputs = inputs.build_manifest(spec, {"fill_top_m": top, "fill_bottom_m": floor,
+                                                     "initial_mass_kg": m0})
         run_utility(["setFields"], case, "setFields")
         record.extra.update(initial_mass_kg=m0, fill_top_m=top, fill_bottom_m=floor,
                             requested_fill_mass_kg=scene.fill.mass_kg,
@@ -291,8 +292,12 @@ def _previous(out: Path) -> RunRecord | None:
         return None
 
 
-def _same(a: RunRecord, b: RunRecord) -> bool:
-    return (a.scene_hash, a.code_hash, a.level, a.mpi_ranks) == (b.scene_hash, b.code_hash, b.level, b.mpi_ranks)
+def _same(previous: RunRecord, record: RunRecord, scene: Scene) -> bool:
+    """A recorded run is this run: the same scene, level and ranks, and current (its inputs
+    are what the code writes now, its solver is the one installed: archive.currency)."""
+    return ((previous.scene_hash, previous.level, previous.mpi_ranks)
+            == (record.scene_hash, record.level, record.mpi_ranks)
+            and not archive.currency(previous, scene))
 
 
 def _finish(record: RunRecord, out: Path, case: Path, spec: CaseSpec, cpu0: float, wall0: float,

@@ -120,6 +120,15 @@ class DemEngine(Engine):
         from . import runner
         return runner.code_hash()
 
+    def input_manifest(self, scene, record):
+        from . import inputs
+        from .layout import build_layout
+        from .physics import DemOptions
+        from .plan import plan_run
+        plan = plan_run(scene, record.level, DemOptions(**(record.extra.get("options") or {})))
+        return inputs.build_manifest(plan, build_layout(plan), record.mpi_ranks,
+                                     record.inputs.get("derived", {}))
+
     @staticmethod
     def _facts(record: RunRecord) -> dict:
         return record.extra.get("dem", {}) or {}

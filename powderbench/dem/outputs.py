@@ -15,6 +15,10 @@ from ..runs.measures import bed_height_m, bed_slice_thickness_m, slice_profile
 from ..scenes.geometry import ConicalFunnel, SlotHopper, VibratedBox, WavyDuct
 from ..geometry.outline import wavy_duct_heights_m
 
+#: the version of what these readers make of a run's LIGGGHTS output (timeseries.csv, the
+#: particle balance): part of a run's currency (runs/manifest.py); raise it with any change
+#: that alters what they read out of the same solver output
+READER_VERSION = 1
 _PB = re.compile(r"^(PB_[A-Z]+)\s+(.*)$")
 _KV = re.compile(r"(\w+)=(\S+)")
 

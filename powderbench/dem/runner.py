@@ -25,13 +25,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..geometry.stl import in_wavy_duct_jacket as stl_in_jacket, write_stl
+from ..geometry.stl import in_wavy_duct_jacket as stl_in_jacket
 from ..paths import REPO
 from ..runs import RunRecord, archive, mass_balance_error, provenance, run_dir, supervise, write_timeseries
 from ..scenes import Scene, scene_hash
 from ..scenes.overrides import sweep_runs, vibrations_of
 from . import outputs
-from .deck import fill_deck, main_deck
+from . import inputs
 from .layout import Layout, build_layout
 from .physics import DemOptions, DemRefusal
 from .plan import MAX_SETTLED_OVERLAP, DemPlan, full_size_projection, plan_run
@@ -92,6 +92,7 @@ class _Run:
         self.t_start = time.monotonic()
         self.prior = {"cpu_s": 0.0, "wall_s": 0.0, "peak_MiB": 0.0}
         self.started_utc = provenance.utc_now()   # kept through resumes (_run_locked)
+        self.inputs: dict = {}                    # the manifest, once the fill has settled
 
     # --------------------------------------------------------------- bookkeeping
     def record_refusal(self, message: str) -> None:
@@ -114,6 +115,7 @@ class _Run:
         rec.wall_s = self.prior["wall_s"] + (time.monotonic() - self.t_start)
         rec.cpu_s = self.prior["cpu_s"] + self.cpu_s
         rec.peak_memory_MiB = max(self.prior["peak_MiB"], self.peak_MiB)
+        rec.inputs = self.inputs
         return rec
 
     @property
@@ -288,10 +290,12 @@ def _run_locked(run: _Run, fresh: bool) -> RunRecord:
 
 
 def _same(previous: RunRecord, run: _Run) -> bool:
-    """A recorded run is this run: same scene, code, level, variant and DEM options."""
-    return (previous.scene_hash == scene_hash(run.scene) and previous.code_hash == code_hash()
-            and previous.level == run.level and previous.variant == run.variant
-            and previous.extra.get("options") == asdict(run.options))
+    """A recorded run is this run: same scene, level, variant and DEM options, and current
+    (archive.currency: its inputs are what the code writes now, with the same LIGGGHTS)."""
+    return (previous.scene_hash == scene_hash(run.scene) and previous.level == run.level
+            and previous.variant == run.variant
+            and previous.extra.get("options") == asdict(run.options)
+            and not archive.currency(previous, run.scene))
 
 
 def _extra(plan: DemPlan, layout: Layout, run: _Run, state: dict | None = None) -> dict:
@@ -315,12 +319,9 @@ def _fill_phase(run: _Run, plan: DemPlan, layout: Layout) -> dict:
             state["failed"] = _overlap_failure(state["fill"])
         return state
     state = {"segments": []}
-    for m in layout.meshes:
-        write_stl(run.dir / m.file, m.triangles, m.name)
+    inputs.write_inputs(run.dir, plan, layout)
     (run.dir / "restart").mkdir(exist_ok=True)
     (run.dir / "dumps").mkdir(exist_ok=True)
-    (run.dir / "in.fill").write_text(fill_deck(plan, layout))
-    (run.dir / "in.main").write_text(main_deck(plan, layout, _bed_measured(plan)))
 
     def monitor(screen: Path) -> None:
         lines = outputs.pb_lines(_tail(screen))
@@ -397,7 +398,7 @@ def _tail(path: Path, size: int = 8192) -> str:
 
 
 def _bed_measured(plan: DemPlan) -> bool:
-    return "bed_height" in plan.scene.measure
+    return inputs.bed_measured(plan)
 
 
 # --------------------------------------------------------------------------- main
@@ -415,24 +416,13 @@ def _restart_points(run: _Run, state: dict) -> list[tuple[int, int]]:
     return sorted(points, reverse=True)
 
 
-def _empty_fraction(run: _Run, plan: DemPlan) -> float:
-    """The share of the fill below which the run ends as emptied: the level's
-    stop_at_mass_fraction, else the option empty_fraction."""
-    level = run.scene.levels[run.level].stop_at_mass_fraction
-    return level if level is not None else plan.options.empty_fraction
-
-
 def _main_phase(run: _Run, plan: DemPlan, layout: Layout, state: dict) -> dict:
     fill = state["fill"]
     step0 = fill["step0"]
-    steps_total = max(1, round(plan.target_s / plan.dt_s))
-    step_end = step0 + steps_total
-    nempty = math.floor(_empty_fraction(run, plan) * fill["inserted"]) if layout.has_outlet else -1
-    stall_chunks = 1_000_000_000
-    if layout.passage_exit_m is not None:
-        stall_s = max(plan.options.stall_s,
-                      4 * math.sqrt(2 * layout.domain_top_m / plan.gravity_magnitude))
-        stall_chunks = max(2, math.ceil(stall_s / (plan.restart_steps * plan.dt_s)))
+    first = inputs.main_variables(plan, layout, step0, fill["inserted"])
+    step_end, nempty, stall_chunks = first["step_end"], first["nempty"], first["stall_chunks"]
+    run.inputs = inputs.build_manifest(plan, layout, run.np,
+                                       {"step0": step0, "inserted": fill["inserted"]})
     state["stall_chunks"] = stall_chunks
     if state.get("done"):
         return state
@@ -442,7 +432,7 @@ def _main_phase(run: _Run, plan: DemPlan, layout: Layout, state: dict) -> dict:
             start, nout0 = points[0]
             restart = f"restart/main.{start}.restart"
         else:
-            start, nout0, restart = step0, 0, "restart/settled.restart"
+            start, nout0, restart = step0, 0, inputs.SETTLED_RESTART
         seg = len(state["segments"])
         state["segments"].append({"seg": seg, "start_step": start, "restart": restart})
         run.write_state(state)
@@ -565,7 +555,7 @@ def _finish(run: _Run, plan: DemPlan, layout: Layout, state: dict) -> RunRecord:
     last = ts.iloc[-1]
     done = state["done"]
     simulated = (done["step"] - fill["step0"]) * plan.dt_s
-    emptied = layout.has_outlet and done["ndom"] <= math.floor(_empty_fraction(run, plan) * inserted)
+    emptied = layout.has_outlet and done["ndom"] <= math.floor(inputs.empty_fraction(plan) * inserted)
     reached = done["step"] >= fill["step0"] + round(plan.target_s / plan.dt_s)
     status, message = "complete", ""
     warnings = list(plan.warnings)
@@ -598,7 +588,7 @@ def _finish(run: _Run, plan: DemPlan, layout: Layout, state: dict) -> RunRecord:
         warnings.append("the fill did not settle below the kinetic-energy threshold within "
                         f"{plan.options.max_settle_s:g} s")
     if emptied and not reached:
-        message = message or f"emptied at t = {simulated:.4g} s (under {_empty_fraction(run, plan):g} of the fill left)"
+        message = message or f"emptied at t = {simulated:.4g} s (under {inputs.empty_fraction(plan):g} of the fill left)"
 
     particle_steps = fill["particle_steps"]
     for s in state["segments"]:

@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from ..paths import REPO, RESULTS
-from . import provenance
+from . import manifest, provenance
 from .record import RunRecord, read_timeseries
 
 ARCHIVE = REPO / "benchmarks"
@@ -78,21 +78,137 @@ def for_results(results_root: Path) -> Path | None:
 # -------------------------------------------------------------------------- currency
 @lru_cache(maxsize=None)
 def current_code_hash(engine: str) -> str:
-    """The engine's code hash for the code this process loaded (computed once)."""
+    """The engine's code hash for the code this process loaded (computed once): the rule
+    of runs made before run.json carried an input manifest (schema 2)."""
     return provenance.engine_code_hash(engine)
 
 
-def currency(rec: RunRecord, expected_scene_hash: str | None = None) -> str:
-    """'' when the run was made by the engine code checked out now from the scene as it is
-    now, else why not. `expected_scene_hash` is the exact scene the caller would run (a
-    ladder rung's); without it the scene file's hash recorded at the run is compared."""
+def currency(rec: RunRecord, expected=None) -> str:
+    """'' when the run is current, else why not, naming what changed.
+
+    A run with an input manifest (runs/manifest.py) is current while the inputs the code
+    checked out now writes for its scene are byte-for-byte the run's, with the same command
+    lines, derived values, solver and reader. `expected` is the exact scene the caller would
+    run (a ladder rung's), as a Scene or its hash; without it the shipped scene's own variant
+    of that name, else the scene the run recorded while its scene file is unchanged.
+    A run without a manifest is judged by the rule it was made under (the engine's code
+    hash and the scene hash)."""
+    if rec.inputs:
+        return _manifest_currency(rec, expected)
+    return _code_hash_currency(rec, expected if isinstance(expected, str) or expected is None
+                               else _hash_of(expected))
+
+
+def _hash_of(scene) -> str:
+    from ..scenes import scene_hash
+    return scene_hash(scene)
+
+
+def _manifest_currency(rec: RunRecord, expected) -> str:
+    from .. import engines
+    scene, why = _scene_to_write(rec, expected)
+    if scene is None:
+        return why
+    try:
+        now = _manifest_now(rec, scene)
+    except (engines.NotApplicable, NotImplementedError, ValueError) as err:
+        return f"the inputs cannot be written again: {err}"
+    diff = manifest.difference(rec.inputs, now)
+    return f"{diff} since the run (commit {rec.commit or 'unknown'})" if diff else ""
+
+
+def _scene_to_write(rec: RunRecord, expected):
+    """(the scene whose inputs the run is checked against, '') or (None, why not)."""
+    from ..scenes import Scene, SceneError, scene_by_hash
+    if isinstance(expected, Scene):
+        return expected, ""
+    if isinstance(expected, str):
+        scene = scene_by_hash(expected)
+        if scene is not None:
+            return scene, ""
+        if rec.scene_hash != expected:
+            return None, f"scene changed since the run (scene hash {rec.scene_hash}; now {expected})"
+    shipped = _shipped_variant(rec)
+    if shipped is not None:
+        return shipped, ""
+    recorded = rec.inputs.get("scene")
+    if recorded is None:
+        return None, "run.json records no scene to write the inputs from"
+    now = provenance.scene_file_hash(rec.scene)
+    if not rec.scene.startswith(PART_PREFIX) and rec.scene_file_hash != now:
+        return None, (f"scenes/{rec.scene}.toml changed since the run (scene hash "
+                      f"{rec.scene_file_hash}; now {now}) and variant {rec.variant!r} is built by "
+                      "a study: the study that made it says whether it is current")
+    try:
+        return Scene.model_validate(recorded), ""
+    except (SceneError, ValueError) as err:
+        return None, f"the scene the run recorded no longer validates: {err}"
+
+
+def _shipped_variant(rec: RunRecord):
+    """The run's variant as the shipped scene builds it now; None where the scene file
+    does not ask for it (a study's or a --set variant) or does not load."""
+    from .. import engines
+    from ..scenes import SceneError, load_scene
+    try:
+        scene = load_scene(rec.scene)
+        pairs = engines.get(rec.engine).variant_scenes(scene)
+    except (SceneError, ValueError, FileNotFoundError, NotImplementedError):
+        return None
+    return next((s for name, s in pairs if name == (rec.variant or "")), None)
+
+
+def _manifest_now(rec: RunRecord, scene) -> dict:
+    """The manifest the code checked out now writes for the run (engines' input_manifest),
+    kept per commit below build/currency/ when the tree is clean, so that a report from the
+    archive writes each run's inputs once per commit."""
+    import hashlib
+    import json
+
+    from .. import engines
+    from ..scenes import scene_hash
+    key_data = json.dumps({"engine": rec.engine, "scene": scene_hash(scene), "level": rec.level,
+                           "variant": rec.variant, "ranks": rec.mpi_ranks,
+                           "derived": rec.inputs.get("derived", {}),
+                           "options": rec.extra.get("options"),
+                           "vibration_model": rec.extra.get("vibration_model")},
+                          sort_keys=True, default=str)
+    key = hashlib.sha256(key_data.encode()).hexdigest()[:20]
+    cache = _cache_dir()
+    path = cache / f"{key}.json" if cache else None
+    if path is not None and path.is_file():
+        return json.loads(path.read_text())
+    now = engines.get(rec.engine).input_manifest(scene, rec)
+    now.pop("scene", None)
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(now, sort_keys=True))
+        os.replace(tmp, path)
+    return now
+
+
+@lru_cache(maxsize=1)
+def _cache_dir() -> Path | None:
+    """build/currency/<commit>/ for a clean checkout; none for modified code (whatever it
+    writes is checked afresh) or without git."""
+    from ..paths import BUILD
+    commit, clean = provenance.git_state()
+    if clean is not True or commit == "unknown":
+        return None
+    return BUILD / "currency" / commit
+
+
+def _code_hash_currency(rec: RunRecord, expected_scene_hash: str | None = None) -> str:
+    """The rule of runs made before the input manifest: '' when the run was made by the
+    engine code checked out now from the scene as it is now, else why not."""
     try:
         code = current_code_hash(rec.engine)
     except ValueError as err:
         return str(err)
     if rec.code_hash != code:
         return (f"{rec.engine} code changed since the run (commit {rec.commit or 'unknown'}, "
-                f"code hash {rec.code_hash}; now {code})")
+                f"code hash {rec.code_hash}; now {code}; the run has no input manifest)")
     if rec.scene.startswith(PART_PREFIX):
         # a part has no scene file: its runner checks the run's inputs hash (mesh, powder,
         # program, case writers) against the part's own whenever it reads or reuses the run
@@ -116,16 +232,8 @@ def currency(rec: RunRecord, expected_scene_hash: str | None = None) -> str:
 
 
 def _variant_scene_hash(rec: RunRecord) -> str | None:
-    """The scene hash of the run's variant as the shipped scene builds it now (None for a
-    run the scene does not ask for, e.g. a --set variant, or a scene that does not load)."""
-    from .. import engines
-    from ..scenes import SceneError, load_scene, scene_hash
-    try:
-        scene = load_scene(rec.scene)
-        pairs = engines.get(rec.engine).variant_scenes(scene)
-    except (SceneError, ValueError, FileNotFoundError, NotImplementedError):
-        return None
-    return next((scene_hash(s) for name, s in pairs if name == (rec.variant or "")), None)
+    scene = _shipped_variant(rec)
+    return _hash_of(scene) if scene is not None else None
 
 
 # ----------------------------------------------------------------------- provenance
@@ -166,18 +274,18 @@ class Pick:
     stale: str = ""              # why an archived run shown anyway is not current
 
 
-def pick(results_dir: Path, archived_dir: Path | None,
-         expected_scene_hash: str | None = None) -> Pick:
+def pick(results_dir: Path, archived_dir: Path | None, expected=None) -> Pick:
     """The run a reader uses for one (scene, engine, level, variant):
     1. the results/ run when it is complete and current;
     2. else the archived run when it is current (the archive holds only complete runs);
     3. else the results/ run as it is (failed, interrupted, running, or of other code);
     4. else the archived run, stale, with why.
-    Without either: the results/ place (the caller reports it missing)."""
+    Without either: the results/ place (the caller reports it missing). `expected`: the
+    exact scene the caller would run, or its hash (currency())."""
     r, a = _record(results_dir), _record(archived_dir)
-    if r is not None and r.complete and not currency(r, expected_scene_hash):
+    if r is not None and r.complete and not currency(r, expected):
         return Pick(results_dir, origin_of(r, results_dir))
-    why = currency(a, expected_scene_hash) if a is not None else ""
+    why = currency(a, expected) if a is not None else ""
     if a is not None and a.complete and not why:
         return Pick(archived_dir, "archive")
     if r is not None or a is None:

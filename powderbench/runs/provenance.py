@@ -18,8 +18,9 @@ from pathlib import Path
 
 from ..paths import REPO
 
-#: run.json layout version; files without the key are version 1 (before provenance)
-SCHEMA_VERSION = 2
+#: run.json layout version; files without the key are version 1 (before provenance); 3
+#: adds the input manifest (`inputs`, runs/manifest.py)
+SCHEMA_VERSION = 3
 
 #: Python packages (below powderbench/) whose code makes each engine's result. The
 #: engines share scenes/geometry/runs code, but neither includes the other's package, so

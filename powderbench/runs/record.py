@@ -88,6 +88,8 @@ class RunRecord:
     started_utc: str = ""
     ended_utc: str = ""           # last write with a final status
     archive: dict = field(default_factory=dict)        # set when copied into benchmarks/
+    # what the solver read and which solver read it (runs/manifest.py); {} before schema 3
+    inputs: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.status not in STATUSES:

@@ -58,7 +58,20 @@ def scene_hash(scene: Scene) -> str:
     with the hash it had."""
     canonical = json.dumps(scene.model_dump(mode="json", exclude={"ladder"}, exclude_none=True),
                            sort_keys=True)
-    return hashlib.sha256(canonical.encode()).hexdigest()[:16]
+    digest = hashlib.sha256(canonical.encode()).hexdigest()[:16]
+    if digest not in _HASHED:
+        _HASHED[digest] = scene.model_copy(deep=True)
+    return digest
+
+
+#: every scene this process hashed, by its hash: a study that asks whether a run of the scene
+#: it would run is current passes the hash, and the currency check writes that scene's inputs
+_HASHED: dict = {}
+
+
+def scene_by_hash(digest: str) -> Scene | None:
+    """The scene of that hash that this process built and hashed, if any (scene_hash)."""
+    return _HASHED.get(digest)
 
 
 def shipped_scenes() -> list[Path]:

@@ -94,7 +94,7 @@ def _record(**kw) -> RunRecord:
 def test_new_run_json_carries_provenance(tmp_path):
     _record().write(tmp_path)
     data = json.loads((tmp_path / "run.json").read_text())
-    assert data["schema_version"] == provenance.SCHEMA_VERSION == 2
+    assert data["schema_version"] == provenance.SCHEMA_VERSION == 3
     assert data["commit"] and data["tree_clean"] in (True, False)
     assert data["machine"]["cores"] == os.cpu_count() and data["machine"]["cpu_model"]
     assert set(data["packages"]) == {"liggghts", "openmpi-bin"}
