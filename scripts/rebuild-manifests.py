@@ -63,25 +63,48 @@ def driver(jobs: list[dict], head: Path) -> list[dict]:
     return out
 
 
-def _one(job: dict, head: Path, load_scene, scene_hash) -> dict:
-    engine, scene = job["engine"], load_scene(job["scene"])
+def _candidates(engine: str, scene, level: str) -> list[tuple[str, object, object]]:
+    """(variant name, the variant, its scene) of every run the commit's code asks of the
+    scene at `level`: the scene file's own variants, and the trade-off study's rungs."""
     if engine == "analytic":
         from powderbench.analytic import engine as analytic
-        pairs = analytic._variants(scene)
+        pairs = [(n, v, v) for n, v in analytic._variants(scene)]
     elif engine == "continuum":
         from powderbench.continuum import runner
-        pairs = [(v.name or "", v) for v in runner.variants(scene)]
+        pairs = [(v.name or "", v, v.scene) for v in runner.variants(scene)]
+        pairs = pairs if level in scene.levels else []
+        try:
+            from powderbench.tradeoff.rungs import knob_rungs, rungs
+            for r in rungs(scene, engine) + knob_rungs(scene, engine):
+                if r.level_name == level:
+                    pairs += [(v.name or "", v, v.scene) for v in runner.variants(r.scene)]
+        except ImportError:
+            pass
     else:
         from powderbench.dem import runner
-        pairs = [(name or "", sc) for name, sc in runner.variants(scene)]
-    found = [v for name, v in pairs if name == (job["variant"] or "")]
+        pairs = [(n or "", sc, sc) for n, sc in runner.variants(scene)] if level in scene.levels else []
+        try:
+            from powderbench.tradeoff.rungs import knob_rungs, rungs
+            for r in rungs(scene, engine) + knob_rungs(scene, engine):
+                if r.level_name == level:
+                    pairs += [(n or "", sc, sc) for n, sc in runner.variants(r.scene)]
+        except ImportError:
+            pass
+    return pairs
+
+
+def _one(job: dict, head: Path, load_scene, scene_hash) -> dict:
+    engine, scene = job["engine"], load_scene(job["scene"])
+    pairs = _candidates(engine, scene, job["level"])
+    named = [(v, sc) for name, v, sc in pairs if name == (job["variant"] or "")]
+    if not named:
+        raise LookupError(f"the code at the commit asks for no variant {job['variant']!r} at "
+                          f"level {job['level']} (a study's other than the trade-off's, or --set)")
+    found = [(v, sc) for v, sc in named if scene_hash(sc) == job["scene_hash"]]
     if not found:
-        raise LookupError(f"the scene file at the commit does not ask for variant {job['variant']!r}")
-    variant = found[0]
-    vscene = variant.scene if engine == "continuum" else variant
-    if scene_hash(vscene) != job["scene_hash"]:
-        raise LookupError(f"the variant's scene at the commit hashes {scene_hash(vscene)}, the "
-                          f"run's {job['scene_hash']}")
+        raise LookupError(f"the variant's scene at the commit hashes "
+                          f"{', '.join(scene_hash(sc) for _, sc in named)}, the run's {job['scene_hash']}")
+    variant, vscene = found[0]
     if engine == "analytic":
         inputs = _load_over("powderbench.analytic.head_engine", head / "powderbench/analytic/engine.py")
         return inputs._manifest(vscene, job["level"])
