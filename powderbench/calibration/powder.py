@@ -18,7 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from ..paths import REPO
 from .closure_names import CHUTE_CLOSURES
 from ..scenes.errors import Problem, SceneError, problems_from_validation
-from ..scenes.quantities import fraction, positive, quantity
+from ..scenes.quantities import Real, fraction, positive, quantity
 
 POWDER_DIR = REPO / "powders"
 
@@ -28,31 +28,31 @@ class _Strict(BaseModel):
 
 
 class Material(_Strict):
-    solid_density_kg_m3: float = positive("kg/m3", "density of the solid material")
-    mean_diameter_m: float = positive("m", "particle diameter (monodisperse)")
-    poisson_ratio: float = quantity("1", "Poisson's ratio", gt=0, lt=0.5)
+    solid_density_kg_m3: Real = positive("kg/m3", "density of the solid material")
+    mean_diameter_m: Real = positive("m", "particle diameter (monodisperse)")
+    poisson_ratio: Real = quantity("1", "Poisson's ratio", gt=0, lt=0.5)
 
 
 class DemSet(_Strict):
-    youngs_modulus_Pa: float = quantity("Pa", "DEM Young's modulus (softened)", ge=5e6, le=1e11)
-    restitution: float = fraction("particle-particle restitution", inclusive_upper=True)
-    wall_restitution: float = fraction("particle-wall restitution", inclusive_upper=True)
-    sliding_friction: float = quantity("1", "particle-particle sliding friction", ge=0, le=2)
-    wall_sliding_friction: float = quantity("1", "particle-wall sliding friction", ge=0, le=2)
-    rolling_friction: float = quantity("1", "EPSD2 rolling friction", ge=0, le=1)
-    time_step_fraction: float = quantity("1", "time step / Rayleigh time", gt=0, le=0.3)
+    youngs_modulus_Pa: Real = quantity("Pa", "DEM Young's modulus (softened)", ge=5e6, le=1e11)
+    restitution: Real = fraction("particle-particle restitution", inclusive_upper=True)
+    wall_restitution: Real = fraction("particle-wall restitution", inclusive_upper=True)
+    sliding_friction: Real = quantity("1", "particle-particle sliding friction", ge=0, le=2)
+    wall_sliding_friction: Real = quantity("1", "particle-wall sliding friction", ge=0, le=2)
+    rolling_friction: Real = quantity("1", "EPSD2 rolling friction", ge=0, le=1)
+    time_step_fraction: Real = quantity("1", "time step / Rayleigh time", gt=0, le=0.3)
 
 
 class ChuteTests(_Strict):
-    angles_deg: list[float]
-    length_diameters: float = quantity("1", "periodic length along the flow, in diameters", ge=5, le=60)
-    width_diameters: float = quantity("1", "periodic width across the flow, in diameters", ge=3, le=60)
-    layer_diameters: float = quantity("1", "flowing layer depth at the fill packing, in diameters",
+    angles_deg: list[Real]
+    length_diameters: Real = quantity("1", "periodic length along the flow, in diameters", ge=5, le=60)
+    width_diameters: Real = quantity("1", "periodic width across the flow, in diameters", ge=3, le=60)
+    layer_diameters: Real = quantity("1", "flowing layer depth at the fill packing, in diameters",
                                       ge=4, le=60)
-    simulated_time_s: float = quantity("s", "simulated time of each angle", gt=0, le=60)
-    steady_window_s: float = quantity("s", "the last part of a run the steady flow is measured over",
+    simulated_time_s: Real = quantity("s", "simulated time of each angle", gt=0, le=60)
+    steady_window_s: Real = quantity("s", "the last part of a run the steady flow is measured over",
                                       gt=0, le=30)
-    continuum_time_s: float = quantity("s", "simulated time of the continuum's run of each steady "
+    continuum_time_s: Real = quantity("s", "simulated time of the continuum's run of each steady "
                                        "chute (the fit's check)", default=8.0, gt=0, le=60)
     continuum_restitution: tuple[Literal["dem", "effective"], ...] = Field(
         ("dem", "effective"),
@@ -64,7 +64,7 @@ class ChuteTests(_Strict):
                     "frictional pressure, and/or mu(I) on the whole particle pressure; either with "
                     "the Sinclair-Jackson g0prime made consistent with its capped g0 ('CappedG0'; "
                     "calibration/continuum_chute.py CLOSURES)")
-    continuum_cell_diameters: tuple[float, ...] = Field(
+    continuum_cell_diameters: tuple[Real, ...] = Field(
         (1.0,),
         description="the cell size of the continuum's chutes, in particle diameters (several: a "
                     "mesh ladder of the check), each in [0.25, 2]")
@@ -91,8 +91,8 @@ class ChuteTests(_Strict):
 
 
 class WallTests(_Strict):
-    angles_deg: list[float]
-    simulated_time_s: float = quantity("s", "simulated time of each angle", gt=0, le=60)
+    angles_deg: list[Real]
+    simulated_time_s: Real = quantity("s", "simulated time of each angle", gt=0, le=60)
 
     @model_validator(mode="after")
     def _angles(self):
@@ -103,11 +103,11 @@ class WallTests(_Strict):
 
 
 class ReposeTest(_Strict):
-    length_diameters: float = quantity("1", "draining box length (the opened side's distance from "
+    length_diameters: Real = quantity("1", "draining box length (the opened side's distance from "
                                        "the back wall), in diameters", ge=10, le=80)
-    width_diameters: float = quantity("1", "periodic width across, in diameters", ge=3, le=40)
-    height_diameters: float = quantity("1", "settled fill height, in diameters", ge=5, le=60)
-    simulated_time_s: float = quantity("s", "simulated time after the side opens", gt=0, le=30)
+    width_diameters: Real = quantity("1", "periodic width across, in diameters", ge=3, le=40)
+    height_diameters: Real = quantity("1", "settled fill height, in diameters", ge=5, le=60)
+    simulated_time_s: Real = quantity("s", "simulated time after the side opens", gt=0, le=30)
 
 
 class PowderFile(_Strict):
@@ -135,10 +135,15 @@ def load_powder(name: str) -> PowderFile:
         data = tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as err:
         raise SceneError(str(path), [Problem("file", str(path), f"not valid TOML: {err}")]) from None
+    return parse_powder(data, str(path))
+
+
+def parse_powder(data: dict, source: str = "powder") -> PowderFile:
+    """Validate a powder file's data; raise SceneError listing every problem."""
     try:
         return PowderFile.model_validate(data)
     except ValidationError as err:
-        raise SceneError(str(path), problems_from_validation(err, PowderFile)) from None
+        raise SceneError(source, problems_from_validation(err, PowderFile)) from None
 
 
 def content_hash(*parts) -> str:

@@ -25,7 +25,7 @@ from pathlib import Path
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from ..scenes.errors import Problem, SceneError, problems_from_validation
-from ..scenes.quantities import positive, quantity
+from ..scenes.quantities import Real, positive, quantity
 
 #: a program's steps together run at most this long (a part is drained in seconds)
 MAX_PROGRAM_S = 120.0
@@ -37,19 +37,19 @@ class _Strict(BaseModel):
 
 class StepVibration(_Strict):
     walls: tuple[str, ...] = Field(description="the part's wall patches that vibrate (STL solids)")
-    frequency_Hz: float = positive("Hz", "vibration frequency")
-    amplitude_m: float = positive("m", "wall-normal displacement amplitude")
+    frequency_Hz: Real = positive("Hz", "vibration frequency")
+    amplitude_m: Real = positive("m", "wall-normal displacement amplitude")
 
 
 class StepPrecession(_Strict):
-    half_angle_deg: float = quantity("deg", "cone half-angle of gravity about the step's direction",
+    half_angle_deg: Real = quantity("deg", "cone half-angle of gravity about the step's direction",
                                      gt=0, le=90)
-    rate_rad_s: float = quantity("rad/s", "precession rate", ge=0, le=100)
+    rate_rad_s: Real = quantity("rad/s", "precession rate", ge=0, le=100)
 
 
 class Step(_Strict):
-    duration_s: float = quantity("s", "how long the step is held", gt=0, le=MAX_PROGRAM_S)
-    gravity_direction: tuple[float, float, float] = Field(
+    duration_s: Real = quantity("s", "how long the step is held", gt=0, le=MAX_PROGRAM_S)
+    gravity_direction: tuple[Real, Real, Real] = Field(
         description="the direction gravity points in the part's frame (any length)")
     vibration: StepVibration | None = None
     precession: StepPrecession | None = None

@@ -234,7 +234,7 @@ def sweep_problems(scene: Scene) -> list[Problem]:
         else:
             return [Problem("sweep.field", scene.sweep.field,
                             f"'{part}' is not a field of the scene at that place")]
-    if not isinstance(node, (int, float)):
+    if not isinstance(node, (int, float)) or isinstance(node, bool):   # a switch is no number
         return [Problem("sweep.field", scene.sweep.field, "must name a numeric scene field")]
     return []
 

@@ -22,7 +22,12 @@ class Problem:
     message: str
 
     def __str__(self) -> str:
-        shown = "(missing)" if self.value is _MISSING else repr(self.value)
+        if self.value is _MISSING:
+            shown = "(missing)"
+        elif isinstance(self.value, bool):
+            shown = "true" if self.value else "false"      # as the scene file spells it
+        else:
+            shown = repr(self.value)
         return f"{self.field} = {shown}: {self.message}"
 
 
@@ -160,6 +165,36 @@ WITHDRAWN_KEYS = {
 }
 
 
+#: pydantic's error types for a value of the wrong kind, and what the key wants instead
+_TYPE_ERRORS = {"float_type": "a number", "int_type": "a whole number",
+                "bool_type": "a boolean (true or false)",
+                "tuple_type": "an array", "list_type": "an array"}
+
+
+def _what(value: Any) -> str:
+    """'a boolean', 'a string', ...: the TOML kind of a value given for a key."""
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, str):
+        return "a string (a number is written without quotes)" if _numeric_text(value) \
+            else "a string"
+    if isinstance(value, (list, tuple)):
+        return "an array"
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, float) and not value.is_integer():
+        return "a number with a fractional part"
+    return "a number" if isinstance(value, (int, float)) else type(value).__name__
+
+
+def _numeric_text(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def problems_from_validation(err: ValidationError, root: type[BaseModel]) -> list[Problem]:
     problems = []
     for e in err.errors():
@@ -197,6 +232,13 @@ def problems_from_validation(err: ValidationError, root: type[BaseModel]) -> lis
             problems.append(Problem(field, value, f"unknown key{hint} (valid keys: {', '.join(valid)})"))
         elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
             problems.append(Problem(field, value, f"out of range; {describe(info)}"))
+        elif kind in _TYPE_ERRORS:
+            want = _TYPE_ERRORS[kind]
+            tail = describe(info) if allowed_range(info) else \
+                "; ".join(([] if want == "an array" else [f"allowed {want}"]) +
+                          ([f"unit {unit_of(info)}"] if unit_of(info) else []))
+            problems.append(Problem(field, value, f"{_what(value)}, not {want}"
+                                    + (f"; {tail}" if tail else "")))
         elif kind == "union_tag_invalid":
             expected = e.get("ctx", {}).get("expected_tags", "")
             problems.append(Problem(field + ".kind", e.get("ctx", {}).get("tag", value),

@@ -14,7 +14,7 @@ from typing import ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict
 
-from .quantities import positive, quantity
+from .quantities import Count, Real, Switch, positive, quantity
 
 
 class _Geometry(BaseModel):
@@ -53,12 +53,12 @@ class ConicalFunnel(_Geometry):
 
     kind: Literal["conical_funnel"]
     walls: ClassVar[tuple[str, ...]] = ("cone", "orifice", "outlet")
-    top_radius_m: float = positive("m", "radius of the cone at its top (the inlet)")
-    cone_half_angle_deg: float = quantity("deg", "wall angle to the vertical", gt=0, lt=90)
-    orifice_radius_m: float = positive("m", "radius of the orifice at the cone's apex")
-    orifice_length_m: float = quantity("m", "length of the cylindrical orifice", ge=0)
-    outlet_radius_m: float = positive("m", "radius of the receiving region below the orifice")
-    total_height_m: float = positive("m", "height from the outlet's bottom to the inlet")
+    top_radius_m: Real = positive("m", "radius of the cone at its top (the inlet)")
+    cone_half_angle_deg: Real = quantity("deg", "wall angle to the vertical", gt=0, lt=90)
+    orifice_radius_m: Real = positive("m", "radius of the orifice at the cone's apex")
+    orifice_length_m: Real = quantity("m", "length of the cylindrical orifice", ge=0)
+    outlet_radius_m: Real = positive("m", "radius of the receiving region below the orifice")
+    total_height_m: Real = positive("m", "height from the outlet's bottom to the inlet")
 
     def cone_height_m(self) -> float:
         drop = self.top_radius_m - self.orifice_radius_m
@@ -104,13 +104,13 @@ class SlotHopper(_Geometry):
 
     kind: Literal["slot_hopper"]
     walls: ClassVar[tuple[str, ...]] = ("hopper", "slot", "outlet")
-    top_width_m: float = positive("m", "full width of the hopper at its top")
-    wall_angle_deg: float = quantity("deg", "hopper wall angle to the vertical", gt=0, lt=90)
-    slot_width_m: float = positive("m", "full width of the slot")
-    slot_length_m: float = quantity("m", "length of the slot's straight section", ge=0)
-    outlet_width_m: float = positive("m", "width of the receiving region below the slot")
-    total_height_m: float = positive("m", "height from the outlet's bottom to the top")
-    depth_m: float = positive("m", "out-of-plane depth (periodic in DEM)")
+    top_width_m: Real = positive("m", "full width of the hopper at its top")
+    wall_angle_deg: Real = quantity("deg", "hopper wall angle to the vertical", gt=0, lt=90)
+    slot_width_m: Real = positive("m", "full width of the slot")
+    slot_length_m: Real = quantity("m", "length of the slot's straight section", ge=0)
+    outlet_width_m: Real = positive("m", "width of the receiving region below the slot")
+    total_height_m: Real = positive("m", "height from the outlet's bottom to the top")
+    depth_m: Real = positive("m", "out-of-plane depth (periodic in DEM)")
 
     def hopper_height_m(self) -> float:
         drop = (self.top_width_m - self.slot_width_m) / 2
@@ -150,9 +150,9 @@ class VibratedBox(_Geometry):
 
     kind: Literal["vibrated_box"]
     walls: ClassVar[tuple[str, ...]] = ("floor", "side_walls")
-    width_m: float = positive("m", "inner width")
-    height_m: float = positive("m", "inner height; the top is open to the atmosphere")
-    depth_m: float = positive("m", "out-of-plane depth")
+    width_m: Real = positive("m", "inner width")
+    height_m: Real = positive("m", "inner height; the top is open to the atmosphere")
+    depth_m: Real = positive("m", "out-of-plane depth")
 
     def fill_capacity_m3(self) -> float:
         return self.width_m * self.height_m * self.depth_m
@@ -175,15 +175,15 @@ class WavyDuct(_Geometry):
 
     kind: Literal["wavy_duct"]
     walls: ClassVar[tuple[str, ...]] = ("duct", "hopper", "outlet")
-    duct_gap_m: float = positive("m", "wall separation of the duct, the same in both directions")
-    wave_amplitude_m: float = quantity("m", "amplitude of the wall waviness", ge=0)
-    wavelength_m: float = positive("m", "wavelength of the wall waviness")
-    wavelengths: int = quantity("1", "number of wavelengths along the duct", ge=1)
-    hopper_width_m: float = positive("m", "width and depth of the square hopper")
-    hopper_height_m: float = positive("m", "height of the hopper")
-    outlet_width_m: float = positive("m", "width and depth of the outlet box")
-    outlet_height_m: float = positive("m", "height of the outlet box")
-    half_domain: bool = True
+    duct_gap_m: Real = positive("m", "wall separation of the duct, the same in both directions")
+    wave_amplitude_m: Real = quantity("m", "amplitude of the wall waviness", ge=0)
+    wavelength_m: Real = positive("m", "wavelength of the wall waviness")
+    wavelengths: Count = quantity("1", "number of wavelengths along the duct", ge=1)
+    hopper_width_m: Real = positive("m", "width and depth of the square hopper")
+    hopper_height_m: Real = positive("m", "height of the hopper")
+    outlet_width_m: Real = positive("m", "width and depth of the outlet box")
+    outlet_height_m: Real = positive("m", "height of the outlet box")
+    half_domain: Switch = True
 
     def duct_length_m(self) -> float:
         return self.wavelengths * self.wavelength_m

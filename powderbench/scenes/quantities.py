@@ -6,9 +6,29 @@ problem pydantic finds, without each model spelling its own messages.
 """
 from __future__ import annotations
 
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import Field
+from pydantic import BeforeValidator, Field, Strict, StrictBool
+from pydantic_core import PydanticCustomError
+
+
+def _whole_number(value: Any) -> Any:
+    """A count's value as TOML gives it: an integer, or a float without a fractional part
+    (2e4); a boolean or a string is refused (pydantic's lax int reads true as 1 and "3"
+    as 3), the rest is left to pydantic's int."""
+    if isinstance(value, (bool, str)):
+        raise PydanticCustomError("int_type", "Input should be a valid integer")
+    return value
+
+
+#: a real number: a TOML integer or float. Strict, so that a boolean, a string or an array
+#: is refused naming its key (pydantic's lax float reads true as 1.0 and "1" as 1.0); an
+#: integer is still taken, as the float it stands for (the validated value is unchanged).
+Real = Annotated[float, Strict()]
+#: a whole number (counts: wavelengths, particle budgets, correctors)
+Count = Annotated[int, BeforeValidator(_whole_number)]
+#: a true/false switch: a number or a string is refused, as a boolean is for a number
+Switch = StrictBool
 
 
 def quantity(unit: str, description: str, *, default: Any = ..., **bounds: float) -> Any:
