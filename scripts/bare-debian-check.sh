@@ -4,29 +4,42 @@
 # only, as a fresh clone has them), installs only `make` there, then runs `make setup`
 # and `make test` inside it and prints the time of each and the suite's pass line.
 #
-# Needs: root, debootstrap, network to the Debian mirror and PyPI (the host's extra CA
-# certificates and /etc/pip.conf are copied in, for registries behind a proxy), about 6 GB of disk
-# and, on 2 cores, about 10 min for the set-up and 15 min for the suite.
+# Needs: root, debootstrap, network to the host's Debian mirrors (the root's apt sources
+# are the host's, scripts/apt-sources.sh) and PyPI (the host's extra CA certificates and
+# /etc/pip.conf are copied in, for registries behind a proxy), about 6 GB of disk and, on
+# 2 cores, about 10 min for the set-up and 15 min for the suite.
 #   scripts/bare-debian-check.sh [ROOT_DIR]      (default: a fresh folder below /tmp)
 set -euo pipefail
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 ROOT=${1:-$(mktemp -d /tmp/bare-debian.XXXXXX)}
-MIRROR=${DEBIAN_MIRROR:-http://deb.debian.org/debian}
+SUITE=bookworm
+# the host's mirrors, from its apt configuration (scripts/apt-sources.sh): the root reaches
+# Debian the way this machine does (a local mirror, a proxy); DEBIAN_MIRROR overrides
+# the main archive's
+# shellcheck source=apt-sources.sh
+. "$REPO/scripts/apt-sources.sh"
+MIRROR=${DEBIAN_MIRROR:-$(apt_uri "$SUITE")}
 
 [ "$(id -u)" = 0 ] || { echo "bare-debian-check: needs root (debootstrap, chroot)"; exit 2; }
+[ -n "$MIRROR" ] || { echo "bare-debian-check: the host's apt sources (/etc/apt/sources.list," \
+  "sources.list.d/*.list, *.sources) have no deb entry for $SUITE; set DEBIAN_MIRROR"; exit 2; }
 command -v debootstrap >/dev/null || { echo "bare-debian-check: apt-get install debootstrap"; exit 2; }
 
 t0=$(date +%s)
 if [ ! -x "$ROOT/bin/bash" ]; then
   echo "bare-debian-check: debootstrap bookworm (minbase) into $ROOT"
-  debootstrap --variant=minbase bookworm "$ROOT" "$MIRROR" >"$ROOT.debootstrap.log" 2>&1 \
+  debootstrap --variant=minbase "$SUITE" "$ROOT" "$MIRROR" >"$ROOT.debootstrap.log" 2>&1 \
     || { tail -20 "$ROOT.debootstrap.log"; exit 1; }
 fi
-cat >"$ROOT/etc/apt/sources.list" <<EOF
-deb $MIRROR bookworm main
-deb $MIRROR bookworm-updates main
-deb http://deb.debian.org/debian-security bookworm-security main
-EOF
+apt_root_sources "$SUITE" "${DEBIAN_MIRROR:-}" >"$ROOT/etc/apt/sources.list"
+# the keyrings those entries name, where the root lacks them (a mirror with its own key)
+for key in $(apt_entries | awk -F '\t' '$4 != "-" { print $4 }' | sort -u); do
+  if [ -f "$key" ] && [ ! -e "$ROOT$key" ]; then
+    mkdir -p "$ROOT$(dirname "$key")" && cp "$key" "$ROOT$key"
+  fi
+done
+echo "bare-debian-check: the root's apt sources, from the host's:"
+sed 's/^/  /' "$ROOT/etc/apt/sources.list"
 cp /etc/resolv.conf "$ROOT/etc/resolv.conf"
 # this machine's network trust: where the registries are reached through a proxy with its
 # own certificate authority, the root needs it too (ca-certificates, installed by

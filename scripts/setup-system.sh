@@ -23,15 +23,14 @@ sudo_cmd=""
 [ "$(id -u)" = 0 ] || sudo_cmd="sudo"
 
 if [ ${#missing[@]} -gt 0 ] || [ ! -f "$SRC_DIR"/openfoam_1912.200626.orig.tar.bz2 ]; then
-  # deb-src entry: same mirror and keyring as the binary entry (notes/openfoam.md).
-  if ! grep -rqs "Types: deb-src" /etc/apt/sources.list.d/; then
-    $sudo_cmd tee /etc/apt/sources.list.d/powderbench-src.sources >/dev/null <<'SRC'
-Types: deb-src
-URIs: http://deb.debian.org/debian
-Suites: bookworm
-Components: main
-Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
-SRC
+  # deb-src entry: same mirror and keyring as the binary entry (notes/openfoam.md), both
+  # read from the host's apt sources (scripts/apt-sources.sh), whichever format they are in
+  # shellcheck source=apt-sources.sh
+  . "$(dirname "${BASH_SOURCE[0]}")/apt-sources.sh"
+  if [ -z "$(apt_uri bookworm deb-src)" ]; then
+    entry=$(apt_src_entry bookworm main) || { echo "setup-system: the apt sources" \
+      "(/etc/apt/sources.list, sources.list.d/*.list, *.sources) have no deb entry for bookworm"; exit 1; }
+    printf '%s\n' "$entry" | $sudo_cmd tee /etc/apt/sources.list.d/powderbench-src.sources >/dev/null
   fi
   $sudo_cmd apt-get update -qq
 fi
