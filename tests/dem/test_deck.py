@@ -2,7 +2,7 @@
 before any compute."""
 import pytest
 
-from powderbench.cli import apply_overrides, main
+from powderbench.cli import main
 from powderbench.dem.deck import contact_model, fill_deck, main_deck
 from powderbench.dem.layout import build_layout
 from powderbench.dem.plan import plan_run
@@ -10,6 +10,7 @@ from powderbench.dem.runner import variants
 from powderbench.runs import RunRecord, run_dir
 from powderbench.runs.record import results_under
 from powderbench.scenes import load_scene
+from powderbench.scenes.overrides import apply_overrides
 
 
 def decks(name, level="smoke", scene=None):

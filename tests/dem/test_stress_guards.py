@@ -5,7 +5,6 @@ overlapping insertion is measurable, and a silent LIGGGHTS process is stopped.""
 import pandas as pd
 import pytest
 
-from powderbench.cli import apply_overrides
 from powderbench.dem import physics, runner
 from powderbench.dem.deck import fill_deck
 from powderbench.dem.layout import build_layout
@@ -14,6 +13,7 @@ from powderbench.dem.physics import DemOptions, DemRefusal
 from powderbench.dem.plan import plan_run
 from powderbench.runs import supervise
 from powderbench.scenes import load_scene
+from powderbench.scenes.overrides import apply_overrides
 
 
 def test_a_period_under_20_steps_is_refined_with_a_message():

@@ -103,3 +103,17 @@ def test_a_seed_level_that_is_neither_a_level_nor_a_rung_is_refused(capsys):
     assert main(["seeds", "slot_hopper", "--level", "ladder9"]) == 2
     err = capsys.readouterr().err
     assert "level = 'ladder9'" in err and "ladder0" in err and "time_step_fraction_2" in err
+
+
+def test_nothing_in_the_package_imports_the_command_line():
+    """design.md: the command line (powderbench/cli/) calls the packages, never the other
+    way round; `python -m powderbench.cli` in a child process's argv is not an import."""
+    import re
+    from pathlib import Path
+    import powderbench
+    root = Path(powderbench.__file__).parent
+    pattern = re.compile(r"^\s*(from\s+(\.+cli\b|powderbench\.cli\b|powderbench\s+import\s+cli\b)"
+                         r"|from\s+\.+\s+import\s+(.*,\s*)?cli\b|import\s+powderbench\.cli\b)", re.M)
+    offenders = [str(p.relative_to(root)) for p in root.rglob("*.py")
+                 if "cli" not in p.relative_to(root).parts[:1] and pattern.search(p.read_text())]
+    assert not offenders, f"these import the command line: {offenders}"
