@@ -10,9 +10,10 @@ SRC_DIR=${POWDERBENCH_THIRD_PARTY:-$(cd "$(dirname "$0")/.." && pwd)/third_party
 # Slurm (22.05), munge, slurmdbd and MariaDB (its job accounting, so that sacct answers):
 # `--executor slurm` and its tests on a single-node Slurm (scripts/local-slurm.sh);
 # chromium: the tests open the HTML reports in a real browser; git: every run records
-# the commit it ran (run.json provenance)
+# the commit it ran (run.json provenance); strace: the test that the input manifest holds
+# every file the solvers open
 packages=(openfoam libopenfoam liggghts openmpi-bin bzip2 dpkg-dev g++ make git
-          slurmctld slurmd slurm-client munge slurmdbd mariadb-server chromium)
+          slurmctld slurmd slurm-client munge slurmdbd mariadb-server chromium strace)
 
 missing=()
 for p in "${packages[@]}"; do

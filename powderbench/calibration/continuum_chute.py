@@ -27,7 +27,7 @@ import pandas as pd
 from foamlib import FoamFile
 
 from ..continuum import outputs
-from ..continuum.case import CaseSpec, _write, write_case, write_fill
+from ..continuum.case import CaseSpec, write_dictionary, write_case, write_fill
 from ..continuum.foam import fatal_message, run_utility, solver_version
 from ..continuum.mesh import Block2D, MeshPlan, block_mesh_dict
 from ..continuum.runner import plan_fill, run_solver
@@ -164,7 +164,7 @@ def _make_cyclic(case: Path, mesh: MeshPlan) -> None:
             entry = {"type": "cyclic", "neighbourPatch": other, "faces": entry["faces"]}
         boundary.append((name, entry))
     d["boundary"] = boundary
-    _write(case / "system/blockMeshDict", d)
+    write_dictionary(case / "system/blockMeshDict", d)
     for path in sorted((case / "0").iterdir()):
         if path.is_file():
             f = FoamFile(path)
@@ -188,7 +188,7 @@ def _add_slope_force(case: Path, scene, angle_deg: float) -> None:
     buoyancy (module docstring), and the library that has it."""
     rho_s, rho_air = scene.powder.solid_density_kg_m3, scene.gas.density_kg_m3
     a = 9.81 * math.sin(math.radians(angle_deg)) * (1.0 - rho_air / rho_s)
-    _write(case / "constant/fvOptions", {"slopeForce": {
+    write_dictionary(case / "constant/fvOptions", {"slopeForce": {
         "type": "pbSlopeForce", "selectionMode": "all", "fields": ["U.particles"],
         "acceleration": [a, 0.0, 0.0]}})
     f = FoamFile(case / "system/controlDict")

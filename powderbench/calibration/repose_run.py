@@ -7,7 +7,7 @@ import re
 import time
 from pathlib import Path
 
-from ..dem.runner import _liggghts_command
+from ..dem.runner import liggghts_command
 from ..runs import RunRecord, archive, run_dir, supervise, write_timeseries
 from . import deck, repose
 from .powder import PowderFile, ReposeTest
@@ -84,7 +84,7 @@ def run_repose(powder: PowderFile, test: ReposeTest, force: bool = False, show: 
         wall0 = time.monotonic()
         screen = out / "screen.repose.txt"
         try:
-            o = supervise.run(_liggghts_command(1) + ["-in", "in.repose", "-log", "log.repose.txt"], out,
+            o = supervise.run(liggghts_command(1) + ["-in", "in.repose", "-log", "log.repose.txt"], out,
                               screen, on_tick=lambda: _tick(powder, test, screen, progress))
         except KeyboardInterrupt:
             rec = _record(powder, test, "interrupted", "interrupted; the same command reruns it from the start")

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..dem.runner import _liggghts_command
+from ..dem.runner import liggghts_command
 from ..paths import REPO
 from ..runs import RunRecord, archive, provenance, run_dir, supervise, write_timeseries
 from . import deck, measure
@@ -127,7 +127,7 @@ def _run(powder, test, out: Path, progress, prior, interrupt_after_s=None) -> Ru
     cpu, wall0 = prior[0], time.monotonic() - prior[1]
     rec = _record(powder, test, "running")
     rec.write(out)
-    cmd = _liggghts_command(1)
+    cmd = liggghts_command(1)
     try:
         if "step0" not in state:
             (out / "in.fill").write_text(deck.fill_deck(powder, test))

@@ -104,7 +104,7 @@ def _number(token: str):
             return token
 
 
-def _write(path: Path, entries: dict) -> None:
+def write_dictionary(path: Path, entries: dict) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     f = FoamFile(path)
     with f:
@@ -215,9 +215,9 @@ def write_fields(case: Path, spec: CaseSpec) -> None:
 
 def write_constant(case: Path, spec: CaseSpec) -> None:
     scene, powder, gas = spec.scene, spec.scene.powder, spec.scene.gas
-    _write(case / "constant/g", {"dimensions": [0, 1, -2, 0, 0, 0, 0],
+    write_dictionary(case / "constant/g", {"dimensions": [0, 1, -2, 0, 0, 0, 0],
                                  "value": list(scene.operations.gravity_m_s2)})
-    _write(case / "constant/phaseProperties", {
+    write_dictionary(case / "constant/phaseProperties", {
         "phases": ["particles", "air"],
         "particles": {"residualAlpha": 1e-6, "diameterModel": "constant",
                       "constantCoeffs": {"d": powder.mean_diameter_m}, "alphaMax": powder.alpha_max},
@@ -233,7 +233,7 @@ def write_constant(case: Path, spec: CaseSpec) -> None:
     })
     thermo = {"type": "heRhoThermo", "mixture": "pureMixture", "transport": "const",
               "thermo": "hConst", "specie": "specie", "energy": "sensibleInternalEnergy"}
-    _write(case / "constant/thermophysicalProperties.particles", {
+    write_dictionary(case / "constant/thermophysicalProperties.particles", {
         "thermoType": {**thermo, "equationOfState": "rhoConst"},
         "mixture": {"specie": {"molWeight": 100}, "equationOfState": {"rho": powder.solid_density_kg_m3},
                     "thermodynamics": {"Cp": 6000, "Hf": 0}, "transport": {"mu": 0, "Pr": 1}}})
@@ -242,7 +242,7 @@ def write_constant(case: Path, spec: CaseSpec) -> None:
     # dilute cells next to the powder to 217 K where nothing cools air (max |U_air| 2 m/s,
     # p within 17 Pa), changing its density and drag; rhoConst decouples the energy
     # equation from the flow.
-    _write(case / "constant/thermophysicalProperties.air", {
+    write_dictionary(case / "constant/thermophysicalProperties.air", {
         "thermoType": {**thermo, "equationOfState": "rhoConst"},
         "mixture": {"specie": {"molWeight": AIR_MOLAR_MASS_KG_KMOL},
                     "equationOfState": {"rho": gas.density_kg_m3},
@@ -250,14 +250,14 @@ def write_constant(case: Path, spec: CaseSpec) -> None:
                     "transport": {"mu": gas.viscosity_Pa_s, "Pr": 0.7}}})
     motion = gravity_motion(spec)
     if motion is not None:
-        _write(case / "constant/gravityMotion", motion)
+        write_dictionary(case / "constant/gravityMotion", motion)
     # The Theta part of the particle-pressure gradient, P grad(Theta), which v1912 leaves
     # out (openfoam/solver/twoPhaseEulerFoam/granularTemperaturePressure.H), in every case
-    _write(case / "constant/granularPressureGradient",
+    write_dictionary(case / "constant/granularPressureGradient",
            {"thetaGradient": True, "particlePhase": "particles",
             "alphaDense": spec.level.continuum.theta_gradient_dilute_alpha})
-    _write(case / "constant/turbulenceProperties.air", {"simulationType": "laminar"})
-    _write(case / "constant/turbulenceProperties.particles", {
+    write_dictionary(case / "constant/turbulenceProperties.air", {"simulationType": "laminar"})
+    write_dictionary(case / "constant/turbulenceProperties.particles", {
         "simulationType": "RAS",
         "RAS": {"RASModel": "kineticTheory", "turbulence": True, "printCoeffs": True,
                 "kineticTheoryCoeffs": kinetic_theory_coeffs(spec),
@@ -319,7 +319,7 @@ def _slices(spec: CaseSpec) -> list[tuple[float, float]]:
 
 
 def write_system(case: Path, spec: CaseSpec) -> None:
-    _write(case / "system/blockMeshDict", block_mesh_dict(spec.mesh))
+    write_dictionary(case / "system/blockMeshDict", block_mesh_dict(spec.mesh))
     functions = {
         "solidsVolume": {"type": "volFieldValue", "libs": ["fieldFunctionObjects"],
                          "regionType": "all", "operation": "volIntegrate",
@@ -348,7 +348,7 @@ def write_system(case: Path, spec: CaseSpec) -> None:
                 "fields": ["alpha.particles"], "writeFields": False,
                 "writeControl": "adjustableRunTime", "writeInterval": spec.sample_interval_s(),
                 "log": False}
-    _write(case / "system/controlDict", {
+    write_dictionary(case / "system/controlDict", {
         "application": "twoPhaseEulerFoam", "libs": [LIBRARY],
         "startFrom": "latestTime", "startTime": 0, "stopAt": "endTime",
         "endTime": spec.end_time_s, "deltaT": 1e-5,
@@ -358,9 +358,9 @@ def write_system(case: Path, spec: CaseSpec) -> None:
         "runTimeModifiable": False, "adjustTimeStep": True,
         "maxCo": spec.level.continuum.max_courant,
         "maxDeltaT": spec.max_delta_t_s(), "functions": functions})
-    _write(case / "system/fvSchemes", FV_SCHEMES)
-    _write(case / "system/fvSolution", fv_solution(spec.level))
-    _write(case / "system/decomposeParDict", decomposition(spec))
+    write_dictionary(case / "system/fvSchemes", FV_SCHEMES)
+    write_dictionary(case / "system/fvSolution", fv_solution(spec.level))
+    write_dictionary(case / "system/decomposeParDict", decomposition(spec))
     big = 10.0
     actions = []
     if spec.hopper_floor_m > 0:
@@ -371,13 +371,13 @@ def write_system(case: Path, spec: CaseSpec) -> None:
                      "source": "boxToCell", "box": ([-big, lo, -big], [big, hi, big])}
                     for i, (lo, hi) in enumerate(_slices(spec))]
     if actions:
-        _write(case / "system/topoSetDict", {"actions": actions})
+        write_dictionary(case / "system/topoSetDict", {"actions": actions})
 
 
 def write_fill(case: Path, spec: CaseSpec, fill_top_m: float, fill_bottom_m: float) -> None:
     alpha = spec.scene.fill.solids_fraction
     big = 10.0
-    _write(case / "system/setFieldsDict", {
+    write_dictionary(case / "system/setFieldsDict", {
         "defaultFieldValues": ["volScalarFieldValue", "alpha.particles", 0.0,
                                "volScalarFieldValue", "alpha.air", 1.0],
         "regions": ["boxToCell", {"box": ([-big, fill_bottom_m, -big], [big, fill_top_m, big]),

@@ -58,7 +58,7 @@ def code_hash() -> str:
     return provenance.engine_code_hash(ENGINE)
 
 
-def _liggghts_command(np_ranks: int) -> list[str]:
+def liggghts_command(np_ranks: int) -> list[str]:
     exe = shutil.which(LIGGGHTS)
     if exe is None:
         raise DemRefusal("liggghts: not found on PATH; install it with `make setup` "
@@ -120,7 +120,7 @@ class _Run:
 
     @property
     def version(self) -> str:
-        return getattr(self, "_version", None) or _dpkg_version() or "LIGGGHTS (unknown version)"
+        return getattr(self, "_version", None) or liggghts_version() or "LIGGGHTS (unknown version)"
 
     def state_path(self) -> Path:
         return self.dir / "state.json"
@@ -149,7 +149,7 @@ class _Run:
 
     # --------------------------------------------------------------- processes
     def liggghts(self, deck: str, seg: str, variables: dict, monitor) -> tuple[int, str]:
-        cmd = _liggghts_command(self.np) + ["-in", deck, "-log", f"log.{seg}.txt"]
+        cmd = liggghts_command(self.np) + ["-in", deck, "-log", f"log.{seg}.txt"]
         for k, v in variables.items():
             cmd += ["-var", k, str(v)]
         screen = self.dir / f"screen.{seg}.txt"
@@ -176,7 +176,7 @@ class _Run:
         return outcome.returncode, text
 
 
-def _dpkg_version() -> str | None:
+def liggghts_version() -> str | None:
     version = provenance.debian_version("liggghts")
     return f"LIGGGHTS-PUBLIC (Debian liggghts {version})" if version else None
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from foamlib import FoamFieldFile
 
-from ..continuum.case import (FV_SCHEMES, LIBRARY, CaseSpec, _write, fv_solution,
+from ..continuum.case import (FV_SCHEMES, LIBRARY, CaseSpec, write_dictionary, fv_solution,
                               write_constant, write_drain_stop, write_fields)
 from ..scenes.schema import ContinuumLevel, Level, Operations, Scene, Vibration
 from ..scenes.selection import ModelSelection, select_models
@@ -153,9 +153,9 @@ def write_part_case(case: Path, spec: PartCaseSpec, mesh_case: Path,
         shutil.rmtree(case / "constant" / "polyMesh")
     shutil.copytree(mesh_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
     write_constant(case, spec)
-    _write(case / "constant" / "gravityMotion", gravity_program(spec, origin_m))
+    write_dictionary(case / "constant" / "gravityMotion", gravity_program(spec, origin_m))
     first = spec.program.step[0].gravity_direction
-    _write(case / "constant" / "g", {"dimensions": [0, 1, -2, 0, 0, 0, 0],
+    write_dictionary(case / "constant" / "g", {"dimensions": [0, 1, -2, 0, 0, 0, 0],
                                      "value": [G_M_S2 * c for c in first]})
     write_fields(case, spec)
     _fill(case, spec.scene.fill.solids_fraction)
@@ -190,7 +190,7 @@ def _write_system(case: Path, spec: PartCaseSpec) -> None:
                                       **every_step},
     }
     shortest = min(s.duration_s for s in spec.program.step)
-    _write(case / "system" / "controlDict", {
+    write_dictionary(case / "system" / "controlDict", {
         "application": "twoPhaseEulerFoam", "libs": [LIBRARY],
         "startFrom": "latestTime", "startTime": 0, "stopAt": "endTime",
         "endTime": spec.end_time_s, "deltaT": 1e-6,
@@ -200,8 +200,8 @@ def _write_system(case: Path, spec: PartCaseSpec) -> None:
         "runTimeModifiable": False, "adjustTimeStep": True,
         "maxCo": spec.level.continuum.max_courant,
         "maxDeltaT": spec.max_delta_t_s(), "functions": functions})
-    _write(case / "system" / "fvSchemes", FV_SCHEMES)
-    _write(case / "system" / "fvSolution", fv_solution(spec.level))
+    write_dictionary(case / "system" / "fvSchemes", FV_SCHEMES)
+    write_dictionary(case / "system" / "fvSolution", fv_solution(spec.level))
 
 
 def centroid_m(bounds_m: list[list[float]]) -> tuple[float, float, float]:

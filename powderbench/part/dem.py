@@ -33,7 +33,7 @@ import pandas as pd
 
 from ..dem import deck as scene_deck
 from ..dem import physics
-from ..dem.runner import _dpkg_version, _liggghts_command, code_hash as dem_code_hash
+from ..dem.runner import liggghts_version, liggghts_command, code_hash as dem_code_hash
 from ..paths import RESULTS
 from ..runs import archive, supervise
 from ..runs.record import RunRecord, write_timeseries
@@ -357,7 +357,7 @@ def _run(out: Path, plan, centres, part, walls, program, scene, level, key) -> P
     lo, hi = part.bounds_m()
     (out / "in.part").write_text(part_deck(plan, program, walls, ((lo + hi) / 2).tolist()))
     record = RunRecord(scene=f"part-{part.name}", scene_hash=key, engine="dem",
-                       engine_version=_dpkg_version() or "LIGGGHTS", level=level,
+                       engine_version=liggghts_version() or "LIGGGHTS", level=level,
                        code_hash=dem_code_hash(), variant=out.name, particles=plan.particles,
                        time_step_s=plan.dt_s, target_simulated_s=program.duration_s,
                        warnings=list(plan.reductions),
@@ -377,7 +377,7 @@ def _run(out: Path, plan, centres, part, walls, program, scene, level, key) -> P
                       f"ETA {supervise.eta_text(t + SETTLE_S, program.duration_s + SETTLE_S, time.monotonic() - start)}")
         return None      # the watchdog watches the screen's thermo lines
 
-    cmd = _liggghts_command(1) + ["-in", "in.part", "-log", "log.part.txt"]
+    cmd = liggghts_command(1) + ["-in", "in.part", "-log", "log.part.txt"]
     try:
         with supervise.sigterm_interrupts():
             outcome = supervise.run(cmd, out, out / "screen.part.txt", on_tick=tick)

@@ -81,7 +81,7 @@ def test_insertion_overlap_check_reaches_the_deck_and_warns():
 
 def test_the_watchdog_stops_a_silent_process(tmp_path, monkeypatch):
     monkeypatch.setattr(supervise, "WATCHDOG_S", 1.5)
-    monkeypatch.setattr(runner, "_liggghts_command", lambda np: ["bash", "-c", "echo started; sleep 60"])
+    monkeypatch.setattr(runner, "liggghts_command", lambda np: ["bash", "-c", "echo started; sleep 60"])
     run = runner._Run(load_scene("conical_hopper"), "smoke", 1, None, DemOptions(), False, None)
     run.dir = tmp_path
     rc, text = run.liggghts("in.fill", "fill", {}, lambda screen: None)
