@@ -49,7 +49,7 @@ def cmd_archive(args: argparse.Namespace) -> int:
     from ..runs import archive
     if args.verify:
         from ..comparisons import verify
-        verdicts = verify.verify(*args.verify)
+        verdicts = verify.verify(*args.verify, variant=args.variant)
         print(verify.report(verdicts))
         return 0 if verdicts and all(v.ok for v in verdicts) else 1
     dirs = archive.runs_below(RESULTS, args.scenes or None, args.level)
@@ -116,6 +116,9 @@ def add_archive(sub) -> None:
     p.add_argument("--verify", nargs=3, metavar=("SCENE", "ENGINE", "LEVEL"),
                    help="rerun the archived run into a temporary folder and compare its metrics "
                         "within the smoke thresholds' tolerances")
+    p.add_argument("--variant", default=None,
+                   help="with --verify: this archived variant (a study's or a --set one) instead "
+                        "of the scene's own runs")
     p.set_defaults(func=cmd_archive)
 
 

@@ -17,7 +17,7 @@ from pathlib import Path
 from .. import engines
 from ..runs import RunRecord, archive
 from ..runs.record import results_under
-from ..scenes import load_scene
+from ..scenes import Scene, load_scene
 from . import collect, thresholds
 
 
@@ -36,24 +36,45 @@ def _row(directory: Path, scene: str, engine: str, level: str, variant: str | No
     return collect.run_row(collect.read_run(directory, scene, engine, level, variant))
 
 
-def verify(scene_name: str, engine: str, level: str) -> list[Verdict]:
-    """One Verdict per archived variant of (scene, engine, level)."""
+def verify(scene_name: str, engine: str, level: str, variant: str | None = None) -> list[Verdict]:
+    """One Verdict per archived run checked: the scene's own runs at the level (the variants
+    the scene file asks of the engine), or the one `variant` names (a study's or a --set
+    one, rerun from the scene its run.json recorded). Another variant's staleness is not
+    this run's."""
     base = archive.root() / scene_name / engine / level
-    variants = ([None] if (base / "run.json").exists() else []) + archive.variants_in(base)
-    if not variants:
-        return [Verdict(f"{scene_name}/{engine}/{level}", [], f"nothing archived in {base}")]
+    scene = load_scene(scene_name)
+    names = runs_to_verify(scene, engine, level, variant)
+    if not names or not all((base / (v or "") / "run.json").exists() for v in names):
+        where = _where(scene_name, engine, level, variant)
+        return [Verdict(where, [], f"nothing archived in {base / (variant or '')}")]
     stale = []
-    for v in variants:
+    for v in names:
         why = archive.currency(RunRecord.read(base / v if v else base))
         if why:
             stale.append(Verdict(_where(scene_name, engine, level, v), [],
                                  f"archived run is stale ({why}): archive a new run instead"))
     if stale:
         return stale
+    if variant:
+        recorded = RunRecord.read(base / variant).inputs.get("scene")
+        if recorded is None:
+            return [Verdict(_where(scene_name, engine, level, variant), [],
+                            "run.json records no scene to rerun the variant from")]
+        scene = Scene.model_validate(recorded)
     with tempfile.TemporaryDirectory(prefix="powderbench-verify-") as tmp, results_under(Path(tmp)):
-        engines.get(engine).run(load_scene(scene_name), level, 1, force=True)
+        engines.get(engine).run(scene, level, 1, force=True, variant=variant)
         return [compare(base / v if v else base, Path(tmp) / scene_name / engine / level / (v or ""),
-                        scene_name, engine, level, v) for v in variants]
+                        scene_name, engine, level, v) for v in names]
+
+
+def runs_to_verify(scene: Scene, engine: str, level: str, variant: str | None = None) -> list:
+    """The archived runs `verify` checks: `variant`, else those of the variants the scene
+    file asks of the engine (None for the scene itself) that the archive holds."""
+    if variant:
+        return [variant]
+    base = archive.root() / scene.name / engine / level
+    asked = [v or None for v in engines.get(engine).variants(scene)]
+    return [v for v in asked if (base / (v or "") / "run.json").exists()]
 
 
 def _where(scene: str, engine: str, level: str, variant: str | None) -> str:
