@@ -47,13 +47,50 @@ def _load_over(name: str, path: Path):
     return module
 
 
+#: every scene the commit's code hashed in this process, by its hash (_record_hashes)
+SEEN: dict = {}
+#: the studies' report commands, run at the commit so that each hashes the scenes it asks
+STUDY_REPORTS = (["orifice"], ["crossover"], ["closures"], ["duct-study"])
+
+
+def _record_hashes() -> None:
+    """Wrap the commit's scene_hash before any module takes it by name, so that every scene a
+    study builds and hashes can be found again by its hash."""
+    import powderbench.scenes as scenes
+    import powderbench.scenes.loading as loading
+    original = loading.scene_hash
+
+    def recording(scene):
+        digest = original(scene)
+        SEEN.setdefault(digest, scene.model_copy(deep=True))
+        return digest
+    loading.scene_hash = scenes.scene_hash = recording
+
+
+def _study_scenes() -> None:
+    import contextlib
+    import io
+    try:
+        from powderbench.cli import main
+    except ImportError:
+        return
+    for argv in STUDY_REPORTS:
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            try:
+                main(argv)
+            except (SystemExit, Exception):     # noqa: BLE001 - a study the commit lacks
+                pass
+
+
 def driver(jobs: list[dict], head: Path) -> list[dict]:
+    _record_hashes()
     import powderbench.continuum.outputs as c_out
     import powderbench.dem.outputs as d_out
     from powderbench.scenes import load_scene, scene_hash
     for module in (c_out, d_out):
         module.READER_VERSION = -1           # replaced by the caller (reader_version())
     _load_over("powderbench.runs.manifest", head / "powderbench/runs/manifest.py")
+    _study_scenes()
     out = []
     for job in jobs:
         try:
@@ -93,10 +130,20 @@ def _candidates(engine: str, scene, level: str) -> list[tuple[str, object, objec
     return pairs
 
 
+class _StudyVariant:
+    """A study's variant found by its scene's hash: the scene, and the vibration
+    representation its run recorded."""
+    def __init__(self, scene, vibration_model):
+        self.scene, self.vibration_model = scene, vibration_model
+
+
 def _one(job: dict, head: Path, load_scene, scene_hash) -> dict:
     engine, scene = job["engine"], load_scene(job["scene"])
     pairs = _candidates(engine, scene, job["level"])
     named = [(v, sc) for name, v, sc in pairs if name == (job["variant"] or "")]
+    if not named and job["scene_hash"] in SEEN:
+        vscene = SEEN[job["scene_hash"]]
+        named = [(_StudyVariant(vscene, job["extra"].get("vibration_model")), vscene)]
     if not named:
         raise LookupError(f"the code at the commit asks for no variant {job['variant']!r} at "
                           f"level {job['level']} (a study's other than the trade-off's, or --set)")

@@ -107,8 +107,7 @@ def cmd_duct_study(args: argparse.Namespace) -> int:
     reports/duct.{html,md} from what exists."""
     from ..duct import report, study
     plan = study.load_study()
-    failed = study.run_missing(plan, args.sweep or None, args.engine or None,
-                               refresh=args.refresh) if args.run else 0
+    failed = study.run_missing(plan, args.sweep or None, args.engine or None) if args.run else 0
     report.write_report(plan)
     return 1 if failed else 0
 
@@ -182,9 +181,6 @@ def add_duct_study(sub) -> None:
                                            "wavy duct (studies/duct.toml): reports/duct.html; --run "
                                            "runs what is missing, sweep by sweep")
     p.add_argument("--run", action="store_true", help="run the missing cases first, in study order")
-    p.add_argument("--refresh", action="store_true",
-                   help="with --run, also re-run the complete cases made by other engine code "
-                        "(without it they are used and the report names their code)")
     p.add_argument("--sweep", type=int, action="append", default=[], metavar="N",
                    help="only sweep N (1-5, repeatable)")
     p.add_argument("--engine", action="append", default=[], choices=list(engines.models()),

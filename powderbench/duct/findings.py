@@ -113,9 +113,7 @@ class Measured:
     cpu_s: float = math.nan
     arrested_s: float = math.nan             # the DEM's arrested flow (an arch): when it stopped
     ts: object = None
-    # a complete run of this very case made by other engine code than the checked-out one:
-    # which (used, and said so; `duct-study --run --refresh` re-runs it)
-    other_code: str = ""
+    stale: str = ""                          # why the stored run is not current ('' when it is)
 
     @property
     def trapped(self) -> bool:
@@ -127,21 +125,10 @@ class Measured:
         return self.status == "complete"
 
 
-def other_code(case: Case, run, stale: str) -> str:
-    """'' unless the run is stale by its engine code alone (its scene hashes as the case's
-    does now): then the code it was made at. A study spans sittings in which the engines
-    change elsewhere; such a run still measures this case, a run of another scene never."""
-    rec = run.record
-    if not stale or rec is None or rec.scene_hash != scene_hash(case.scene_and_variant[0]):
-        return ""
-    return f"{rec.engine} code {rec.code_hash} (commit {rec.commit or 'unknown'})"
-
-
 def measure(case: Case) -> Measured:
     run, origin, stale = run_of(case)
-    made_at = other_code(case, run, stale)
-    status = "stale" if (stale and not made_at and run.status == "complete") else run.status
-    out = Measured(case, status, origin, other_code=made_at)
+    status = "stale" if (stale and run.status == "complete") else run.status
+    out = Measured(case, status, origin, stale=stale)
     if status != "complete" or run.ts is None:
         return out
     ts = run.ts

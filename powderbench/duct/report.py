@@ -54,19 +54,17 @@ def cases_table(measured: list[fnd.Measured]) -> pd.DataFrame:
         "left at end": cell(100 * m.left_share, ".2g", "%"),
         "last stage / flow before it": cell(m.last_stage_ratio, ".2g"),
         "simulated (s)": cell(m.simulated_s, ".3g"), "CPU (min)": cell(m.cpu_s / 60, ".1f"),
-        "source": m.origin + (f", made by {m.other_code}" if m.other_code else "")} for m in measured])
+        "source": m.origin + (f", stale: {m.stale}" if m.stale else "")} for m in measured])
 
 
-def code_note(done: list[fnd.Measured]) -> str:
-    """Which complete runs were made by engine code other than the checked-out one: used (the
-    same scene), and named, never mixed in silently."""
-    other = [m for m in done if m.other_code]
-    if not other:
-        return ""
-    codes = sorted({m.other_code for m in other})
-    return (f"; {len(other)} of them made by engine code other than the checked-out one "
-            f"({'; '.join(codes)}), used as the same scenes: `powderbench duct-study --run "
-            "--refresh` re-runs them")
+def currency_note(measured: list[fnd.Measured]) -> str:
+    """How many of the study's runs are current, stale (with the reasons) or missing."""
+    stale = [m for m in measured if m.status == "stale"]
+    missing = [m for m in measured if m.status == "missing"]
+    reasons = sorted({m.stale.split(" since the run")[0] for m in stale})
+    return (f"Runs: {sum(m.ok for m in measured)} current, {len(stale)} stale, {len(missing)} "
+            f"missing, {len(measured) - len(stale) - len(missing) - sum(m.ok for m in measured)} "
+            "other (failed, running)" + (f". Stale because: {'; '.join(reasons)}" if reasons else ""))
 
 
 def drain_figure(measured: list[fnd.Measured], sweep: str, st, out: Path) -> Path | None:
@@ -169,7 +167,6 @@ def write_report(study: Study | None = None, root: Path = RESULTS, out: Path = R
             f"machine (2 cores); the paper: {PAPER_CORE_HOURS_2MM:.0f} core-hours per run at 2 mm "
             f"({PAPER_CORE_HOURS_2MM * len(drains):.0f} for these {len(drains)} drains) and "
             f"{PAPER_CORE_HOURS_05MM:.0f} at 0.5 mm, on 12 Xeon cores at 2.0 GHz")
-    cost += code_note(done)
     table, case_rows = findings_table(found), cases_table(measured)
     method = [
         "Every measure is over the whole domain (Eq 24): the maximum mass flow (Eq 39), the Eq 40 "
@@ -203,14 +200,15 @@ def write_report(study: Study | None = None, root: Path = RESULTS, out: Path = R
         "Cases: studies/duct.toml; runs: `powderbench duct-study --run` (reused, resumed, archived "
         "as each finishes).",
     ]
-    md = ["# powderbench duct study", "", f"_{st}_", "", cost + ".", "", "## Findings", "",
+    runs = currency_note(measured)
+    md = ["# powderbench duct study", "", f"_{st}_", "", runs + ".", "", cost + ".", "", "## Findings", "",
           markdown_table(table), "", "## Cases", "", markdown_table(case_rows), "", "## Figures", ""]
     md += markdown_figures(figures, "figures/duct")
     md += ["## How the numbers are made", ""] + [f"- {m}" for m in method] + [
         "", "Regenerate: `powderbench duct-study`."]
     md_path = out / "duct.md"
     md_path.write_text("\n".join(md) + "\n")
-    h = html_page_start("powderbench duct study", "powderbench duct study", str(st), cost)
+    h = html_page_start("powderbench duct study", "powderbench duct study", str(st), runs + ". " + cost)
     h.append("<h2>Findings</h2>")
     h.append(html_table(table, "the paper's section 4 findings against the whole-drain runs"))
     h.append(html_gallery(figures))
@@ -221,6 +219,7 @@ def write_report(study: Study | None = None, root: Path = RESULTS, out: Path = R
     html_path = out / "duct.html"
     html_path.write_text("\n".join(h) + "\n")
     print(markdown_table(table))
+    print(runs)
     print(cost)
     print(f"wrote {shown(html_path)}, {shown(md_path)}")
     return [html_path, md_path]

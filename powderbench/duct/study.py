@@ -112,16 +112,13 @@ def run_of(case: Case, root: Path | None = None):
     return study_runs.run_at(case.scene_name, case.engine, variant, root, scene_hash(scene))
 
 
-def run_missing(study: Study, sweeps: list[int] | None = None, engines: list[str] | None = None,
-                refresh: bool = False) -> int:
+def run_missing(study: Study, sweeps: list[int] | None = None, engines: list[str] | None = None) -> int:
     """Run the cases without a complete, current run, one at a time in study order, each
-    archived when it completes; returns how many did not complete. A complete run made by
-    other engine code is kept (findings.other_code) unless `refresh`."""
-    from .findings import other_code
+    archived when it completes; returns how many did not complete."""
     todo = []
     for case in cases(study, sweeps, engines):
         run, _, stale = run_of(case)
-        if run.status != "complete" or (stale and (refresh or not other_code(case, run, stale))):
+        if run.status != "complete" or stale:
             if all(c.sets != case.sets or c.engine != case.engine for c in todo):
                 todo.append(case)
     failed = 0

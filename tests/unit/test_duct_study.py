@@ -457,10 +457,10 @@ def test_the_fullest_corner_share_counts_the_hopper_at_the_last_write(tmp_path, 
     assert math.isclose(share, expected, rel_tol=1e-12), share
 
 
-def test_a_run_made_by_other_engine_code_is_used_named_and_refreshed(tmp_path, monkeypatch):
-    """A complete 5 Hz run whose engine code hash is not the checked-out one, of the case's
-    own scene: measured (with the code named in the report) and left alone by --run, re-run
-    by --run --refresh. The same run of another scene hash is stale: not measured."""
+def test_a_run_made_by_other_engine_code_is_stale_not_used_and_rerun(tmp_path, monkeypatch):
+    """A complete 5 Hz run made under the code-hash rule by engine code that is not the
+    checked-out one: stale, with the reason, not measured, counted in the report's first
+    line, and re-run by --run (issue 40: no study accepts stale runs as "the same scenes")."""
     plan = study.load_study()
     sweep3 = study.cases(plan, sweeps=[3], engines=["continuum"])
     case = next(c for c in sweep3 if c.name == "5 Hz")
@@ -470,17 +470,12 @@ def test_a_run_made_by_other_engine_code_is_used_named_and_refreshed(tmp_path, m
     with results_under(tmp_path):
         _write_run(case, t, 2e-3 - 1e-3 * t, code_hash="0123456789abcdef")
         m = findings.measure(case)
-        assert m.ok and m.other_code.startswith("continuum code 0123456789abcdef"), m
-        assert "0123456789abcdef" in report.code_note([m])
+        assert m.status == "stale" and not m.ok and "0123456789abcdef" in m.stale, m
         assert "0123456789abcdef" in report.cases_table([m]).source.item()
-        for refresh, runs in ((False, len(sweep3) - 1), (True, len(sweep3))):
-            ran.clear()
-            study.run_missing(plan, sweeps=[3], engines=["continuum"], refresh=refresh)
-            assert len(ran) == runs, ran
-            assert any("operations.vibration.0.frequency_Hz=5" in cmd for cmd in ran) is refresh
-        _write_run(case, t, 2e-3 - 1e-3 * t, code_hash="0123456789abcdef", scene_hash_="f" * 16)
-        m = findings.measure(case)
-    assert m.status == "stale" and not m.ok and not m.other_code, m
+        assert report.currency_note([m]).startswith("Runs: 0 current, 1 stale, 0 missing")
+        study.run_missing(plan, sweeps=[3], engines=["continuum"])
+        assert len(ran) == len(sweep3), ran
+        assert any("operations.vibration.0.frequency_Hz=5" in cmd for cmd in ran)
 
 
 def test_every_no_has_its_why_and_a_left_out_sweep_its_reason():
