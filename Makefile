@@ -21,7 +21,6 @@ $(VENV)/.installed: requirements.lock pyproject.toml
 
 openfoam: system
 	@bash scripts/build-openfoam.sh
-	@bash scripts/build-calibration-openfoam.sh
 
 ## test: the whole suite (unit tests, then real OpenFOAM runs); brings up what it needs first
 test: venv openfoam

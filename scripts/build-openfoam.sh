@@ -140,8 +140,13 @@ run twoPhaseEulerFoam wmake "$SOLVER_COPY"
 # ---------------------------------------------------------------------------------------
 # 4. Project libraries and utilities.
 shopt -s nullglob
+# the engine's library first: the calibration's mu(I) closure links against it
+libs=("$ROOT/openfoam/src/powderbenchGranular")
 for d in "$ROOT"/openfoam/src/*/; do
-  d=${d%/}; [ -d "$d/Make" ] || continue
+  [ "${d%/}" = "${libs[0]}" ] || libs+=("${d%/}")
+done
+for d in "${libs[@]}"; do
+  [ -d "$d/Make" ] || continue
   say "wmake libso ${d#$ROOT/}"
   run "lib-$(basename "$d")" wmake libso "$d"
 done

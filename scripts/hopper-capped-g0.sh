@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The calibration study's four "after" hopper runs (studies/calibration.toml) and the
 # IN625 Hall funnel at standard, with the engine's radial model swapped for
-# SinclairJacksonCapped (powderbench/calibration/openfoam/pbCappedRadial: g0prime the
+# SinclairJacksonCapped (openfoam/src/pbCappedRadial: g0prime the
 # derivative of v1912's capped g0). The engine itself is not changed: a copy of HEAD with
 # the swap runs into a temporary results root with the archive off, and the script prints
 # each rate beside the engine's own archived run. About 40 CPU-min.
@@ -26,7 +26,7 @@ for old, new in swaps:
     s = s.replace(old, new)
 open(path, "w").write(s)
 EOF
-bash "$ROOT/scripts/build-calibration-openfoam.sh" >/dev/null
+bash "$ROOT/scripts/build-openfoam.sh" >/dev/null
 # the engine's runs and the DEM's are read from the repo (results/ or the archive) by the
 # repo's own code; only the runs with the swap use the copy
 "$ROOT/.venv/bin/python" - "$COPY" "$WORK" <<'EOF'

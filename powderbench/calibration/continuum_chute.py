@@ -46,14 +46,14 @@ HEADROOM = 2.5
 #: a rough base: fully diffuse collisions
 BASE_SPECULARITY = 1.0
 CODE_FILES = ("powderbench/calibration/continuum_chute.py",
-              "powderbench/calibration/openfoam/pbSlopeForce/pbSlopeForce.C",
-              "powderbench/calibration/openfoam/pbSlopeForce/pbSlopeForce.H",
+              "openfoam/src/pbSlopeForce/pbSlopeForce.C",
+              "openfoam/src/pbSlopeForce/pbSlopeForce.H",
               "powderbench/calibration/restitution.py")
 PERIODIC = ("periodic_minus", "periodic_plus")
-_TOTAL_PRESSURE = ("powderbench/calibration/openfoam/pbMuITotalPressure/muITotalPressureFrictionalStress.C",
-                   "powderbench/calibration/openfoam/pbMuITotalPressure/muITotalPressureFrictionalStress.H")
-_CAPPED_G0 = ("powderbench/calibration/openfoam/pbCappedRadial/SinclairJacksonCappedRadial.C",
-              "powderbench/calibration/openfoam/pbCappedRadial/SinclairJacksonCappedRadial.H")
+_TOTAL_PRESSURE = ("openfoam/src/pbMuITotalPressure/muITotalPressureFrictionalStress.C",
+                   "openfoam/src/pbMuITotalPressure/muITotalPressureFrictionalStress.H")
+_CAPPED_G0 = ("openfoam/src/pbCappedRadial/SinclairJacksonCappedRadial.C",
+              "openfoam/src/pbCappedRadial/SinclairJacksonCappedRadial.H")
 
 
 @dataclass(frozen=True)
@@ -219,12 +219,12 @@ def _use_closure(case: Path, closure: str) -> None:
 
 
 def library_ready() -> None:
-    """Build the chute's fvOption and closures into build/lib when missing (about 30 s)."""
+    """Build the chute's fvOption and closures (openfoam/src/, the one build) when missing."""
     import subprocess
     from ..paths import REPO
     if not all((REPO / "build/lib" / n).exists()
                for n in ("libpbSlopeForce.so", *(lib for c in CLOSURES.values() for lib in c.libraries))):
-        subprocess.run(["bash", str(REPO / "scripts/build-calibration-openfoam.sh")], check=True)
+        subprocess.run(["bash", str(REPO / "scripts/build-openfoam.sh")], check=True)
 
 
 def run_chute(powder: PowderFile, rheology: dict, angle_deg: float, holdup_kg_m2: float,

@@ -22,7 +22,9 @@ from .outputs import READER_VERSION
 DERIVED = ("fill_top_m", "fill_bottom_m", "initial_mass_kg")
 #: project-built code: the solver overlay, and each user library a case may load by name
 SOLVER_TREE = REPO / "openfoam" / "solver" / "twoPhaseEulerFoam"
-LIBRARY_TREES = {"libpowderbenchGranular.so": REPO / "openfoam" / "src" / "powderbenchGranular"}
+LIBRARY_TREES = {f"lib{name}.so": REPO / "openfoam" / "src" / name
+                 for name in ("powderbenchGranular", "pbSlopeForce", "pbMuITotalPressure",
+                              "pbCappedRadial")}
 #: how the solver is built from OpenFOAM's source (the overlay and the -D__restrict__= fix)
 BUILD_SCRIPT = REPO / "scripts" / "build-openfoam.sh"
 

@@ -11,7 +11,7 @@ Jop, Forterre & Pouliquen's (2006) glass-bead mu(I) (mu_s 0.382, mu_2 0.643, I0 
   from rest over the first tenth of a second).
 - The run is periodic: the mass in the domain stays the fill's (no patch drains it).
 - The closures' pressure carries the sheared layer's weight only with the g0prime that is
-  the derivative of v1912's capped g0 (calibration/openfoam/pbCappedRadial).
+  the derivative of v1912's capped g0 (openfoam/src/pbCappedRadial).
 """
 import math
 
@@ -82,7 +82,7 @@ def test_the_profile_script_carries_the_layers_weight(beads):
 
 
 def test_mu_i_on_the_whole_pressure_stops_the_layer_below_mu_s(beads):
-    """calibration/openfoam/pbMuITotalPressure: the solver selects it (its log says so) and
+    """openfoam/src/pbMuITotalPressure: the solver selects it (its log says so) and
     at 15 deg it stops the layer as mu(I) does; since its yield stress is mu(I) times the
     frictional plus the kinetic pressure, the layer ends slower than with the engine's
     mu(I) on the frictional pressure alone (measured: 0.012 against 0.021 m/s after 0.3 s)."""
@@ -113,7 +113,7 @@ def _base_row(beads, angle, closure):
 
 
 def test_the_consistent_g0prime_lets_the_reported_pressure_carry_the_layer(beads):
-    """calibration/openfoam/pbCappedRadial: above alphaMinFriction v1912's SinclairJackson
+    """openfoam/src/pbCappedRadial: above alphaMinFriction v1912's SinclairJackson
     g0prime is not the derivative of its capped g0, so the solver's particle-pressure
     force holds the sheared layer while the kinetic plus frictional pressure that the
     closures see falls short of its weight; with the consistent g0prime the layer packs
