@@ -13,6 +13,7 @@ listed. The reader version is 1 where the engine's reader modules at the commit 
 ones reader version 1 was defined on (MIGRATION_BASE), else 0.
 
     .venv/bin/python scripts/rebuild-manifests.py [--scene NAME ...] [--level LEVEL] [--dry-run]
+    .venv/bin/python scripts/rebuild-manifests.py --solver-sources [--dry-run]
 """
 from __future__ import annotations
 
@@ -207,13 +208,54 @@ def legacy_runs(scenes: list[str] | None, level: str | None) -> list[Path]:
     return out
 
 
+def solver_sources_at(commit: str, libraries: list[str]) -> dict:
+    """The project-built code of `commit` as today's manifest names it (continuum/inputs.py
+    solver_sources over that commit's openfoam/ and build script)."""
+    sys.path.insert(0, str(REPO))
+    from powderbench.continuum.inputs import solver_sources
+    with tempfile.TemporaryDirectory(prefix="pb-sources-") as tmp:
+        tar = subprocess.run(["git", "archive", commit, "openfoam", "scripts/build-openfoam.sh"],
+                             cwd=REPO, check=True, capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", tmp], input=tar, check=True)
+        return solver_sources(Path(tmp), libraries)
+
+
+def rederive_solver_sources(dry_run: bool) -> int:
+    """Every archived continuum run with a manifest: its `solver.sources` as today's
+    definition reads the C++ and build recipe of the commit that made it."""
+    changed = 0
+    for path in sorted((REPO / "benchmarks").rglob("run.json")):
+        data = json.loads(path.read_text())
+        inputs = data.get("inputs") or {}
+        if data.get("engine") != "continuum" or not inputs or not data.get("commit"):
+            continue
+        old = inputs["solver"]["sources"]
+        libs = sorted(k for k in old if k.startswith("lib"))
+        new = solver_sources_at(data["commit"], libs)
+        if new != old:
+            inputs["solver"]["sources"] = new
+            data.setdefault("archive", {})["solver_sources_rederived"] = {
+                "at_commit": data["commit"], "by": "scripts/rebuild-manifests.py --solver-sources"}
+            changed += 1
+            print(f"rederived {path.parent.relative_to(REPO)} at {data['commit']}")
+            if not dry_run:
+                path.write_text(json.dumps(data, indent=2) + "\n")
+    print(f"{changed} continuum manifests' solver sources rederived")
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scene", action="append", help="only this scene (repeatable)")
     ap.add_argument("--level", help="only this level")
     ap.add_argument("--dry-run", action="store_true", help="print, write nothing")
+    ap.add_argument("--solver-sources", action="store_true",
+                    help="rederive the solver sources of archived continuum manifests at their "
+                         "commits (after a change in how the manifest names them)")
     ap.add_argument("--driver", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.solver_sources:
+        return rederive_solver_sources(args.dry_run)
     if args.driver:
         jobs = json.loads(Path(args.driver).read_text())
         Path(args.driver).write_text(json.dumps(driver(jobs["jobs"], Path(jobs["head"]))))

@@ -25,8 +25,11 @@ SOLVER_TREE = REPO / "openfoam" / "solver" / "twoPhaseEulerFoam"
 LIBRARY_TREES = {f"lib{name}.so": REPO / "openfoam" / "src" / name
                  for name in ("powderbenchGranular", "pbSlopeForce", "pbMuITotalPressure",
                               "pbCappedRadial")}
-#: how the solver is built from OpenFOAM's source (the overlay and the -D__restrict__= fix)
+#: how the solver is built from OpenFOAM's source (the overlay and the -D__restrict__= fix):
+#: the script's section 3, between these headers (the libraries' own flags are in their
+#: Make/options, hashed with their C++)
 BUILD_SCRIPT = REPO / "scripts" / "build-openfoam.sh"
+RECIPE_FROM, RECIPE_TO = "# 3. ", "# 4. "
 
 
 def case_spec(scene: Scene, level_name: str, name: str | None, vibration_model: str | None,
@@ -73,12 +76,29 @@ def loaded_libraries(case: Path) -> list[str]:
 def solver_identity(case: Path) -> dict:
     """Debian package versions, and the C++ of the solver and of each project library the
     case loads (comments and whitespace left out, paths not hashed)."""
-    sources = {"twoPhaseEulerFoam": manifest.source_tree_hash(SOLVER_TREE),
-               "build-openfoam.sh": manifest.content_hash(
-                   manifest.shell_without_comments(BUILD_SCRIPT.read_text()).encode())}
-    for lib in loaded_libraries(case):
-        sources[lib] = manifest.source_tree_hash(LIBRARY_TREES[lib])
-    return {"packages": dict(provenance.engine_packages("continuum")), "sources": sources}
+    return {"packages": dict(provenance.engine_packages("continuum")),
+            "sources": solver_sources(REPO, loaded_libraries(case))}
+
+
+def solver_sources(checkout: Path, libraries: list[str]) -> dict:
+    """{name: hash} of the project-built code below `checkout`: the solver overlay, the
+    build recipe and each library named (scripts/rebuild-manifests.py calls it on an older
+    commit's tree)."""
+    recipe = build_recipe((checkout / BUILD_SCRIPT.relative_to(REPO)).read_text())
+    sources = {"twoPhaseEulerFoam": manifest.source_tree_hash(checkout / SOLVER_TREE.relative_to(REPO)),
+               "solver build recipe": manifest.content_hash(recipe.encode())}
+    for lib in libraries:
+        sources[lib] = manifest.source_tree_hash(checkout / LIBRARY_TREES[lib].relative_to(REPO))
+    return sources
+
+
+def build_recipe(script: str) -> str:
+    """Section 3 of scripts/build-openfoam.sh (how the solver is built), its comments left
+    out; the whole script when the section headers are not found."""
+    lines = script.splitlines()
+    start = next((i for i, l in enumerate(lines) if l.startswith(RECIPE_FROM)), 0)
+    end = next((i for i, l in enumerate(lines) if l.startswith(RECIPE_TO)), len(lines))
+    return manifest.shell_without_comments("\n".join(lines[start:end]))
 
 
 def build_manifest(spec: CaseSpec, derived: dict) -> dict:

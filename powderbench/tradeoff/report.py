@@ -360,6 +360,17 @@ KNOBS_PROSE = ("Each knob ([ladder.knobs] of a scene) is varied alone from the s
                "per tolerance, the cheapest setting within it. Rungs: `make tradeoff`.")
 
 
+def rung_currency(results) -> str:
+    """How many ladder rungs are current (complete), stale (with the reasons) or missing."""
+    rungs = [r for s in results for lad in s.ladders.values() for r in lad.results]
+    stale = [r for r in rungs if r.status == "stale"]
+    why = sorted({r.message.split(": ", 1)[-1].split(" since the run")[0] for r in stale})
+    counts = {k: sum(r.status == k for r in rungs) for k in ("complete", "stale", "missing")}
+    return (f"Ladder rungs: {counts['complete']} current, {counts['stale']} stale, "
+            f"{counts['missing']} missing, {len(rungs) - sum(counts.values())} other"
+            + (f"; stale because: {'; '.join(why)}" if why else ""))
+
+
 def write_report(scenes=TRADEOFF_SCENES, root: Path = RESULTS, out: Path = REPORTS,
                  wall_s: float | None = None) -> tuple[list[Path], list[SceneTradeoff]]:
     st_ = collect.stamp(STAMP_LEVEL)
@@ -472,6 +483,7 @@ def write_report(scenes=TRADEOFF_SCENES, root: Path = RESULTS, out: Path = REPOR
     timing = f" Ladders run in {wall_s / 60:.1f} min wall." if wall_s else ""
     md = ["# powderbench: cost against accuracy", "", f"_{stamp}_", "",
           f"Scenes: {', '.join(s.scene.name for s in results)}.{timing}", "",
+          rung_currency(results) + ".", "",
           "## Grid convergence (every ladder)", "", f"_{stamp}_", "",
           markdown_table(gci_table) if len(gci_table) else "no ladders", ""] + knobs_md + crossover_md + study_md + orifice_md + c0_md + scenes_md + [
           "## Cost scaling", "", f"_{stamp}_", "", markdown_table(fr) if len(fr) else "no fits", "",
