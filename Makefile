@@ -4,7 +4,7 @@ PYTHON ?= python3
 VENV := .venv
 PB := $(VENV)/bin/powderbench
 
-.PHONY: setup system venv openfoam test test-unit test-openfoam doctor validate explain clean
+.PHONY: setup system venv openfoam test test-fast test-unit test-openfoam doctor validate explain clean
 
 ## setup: Debian packages, OpenFOAM source, Python venv, project solver and user library
 setup: system venv openfoam
@@ -23,9 +23,15 @@ openfoam: system
 	@bash scripts/build-openfoam.sh
 	@bash scripts/build-calibration-openfoam.sh
 
-## test: the whole suite (unit tests, then real OpenFOAM runs); brings up what it needs first
+## test: the whole suite, every engine's real runs included (readers and reports first, the
+##   shared smoke runs, tests/compare last), then its 15 slowest tests; brings up what it needs
 test: venv openfoam
-	$(VENV)/bin/pytest -q tests
+	$(VENV)/bin/pytest -q --durations=15 tests
+
+## test-fast: every test that starts no solver and needs no Slurm (markers in pyproject.toml),
+##   in under 2 minutes; needs neither OpenFOAM, LIGGGHTS nor the project's build
+test-fast: venv
+	$(VENV)/bin/pytest -q -m "not solver and not cluster" tests
 
 test-unit: venv
 	$(VENV)/bin/pytest -q tests/unit

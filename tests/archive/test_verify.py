@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import pandas as pd
+import pytest
 
 from powderbench.comparisons import verify
 from powderbench.paths import REPO, RESULTS
@@ -24,6 +25,7 @@ def test_archived_smoke_run_is_current():
     assert not why, f"benchmarks/{SCENE}/{ENGINE}/{LEVEL} is stale ({why}): {REARCHIVE}"
 
 
+@pytest.mark.solver
 def test_verify_reruns_the_archived_smoke_run_within_tolerance():
     before = sorted(p.name for p in (RESULTS / SCENE / ENGINE / LEVEL).glob("*")) \
         if (RESULTS / SCENE / ENGINE / LEVEL).exists() else []

@@ -26,6 +26,8 @@ from powderbench.comparisons import collect, verify
 from powderbench.paths import REPO, RESULTS
 from powderbench.runs import RunRecord
 
+pytestmark = [pytest.mark.solver]
+
 RANKS = 3
 SCENE = "slot_hopper"
 #: insertion seeds of the serial DEM ensemble, besides the default (primes, dem/physics.py)

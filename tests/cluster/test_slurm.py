@@ -24,7 +24,9 @@ if os.geteuid() != 0:
     needs.append("the daemons need root")
 if not all(shutil.which(c) for c in ("slurmctld", "slurmd", "sbatch", "munged")):
     needs.append("Slurm is not installed (make setup installs slurmctld slurmd slurm-client munge)")
-pytestmark = pytest.mark.skipif(bool(needs), reason="; ".join(needs))
+# Slurm, and the continuum runs its tasks make
+pytestmark = [pytest.mark.cluster, pytest.mark.solver,
+              pytest.mark.skipif(bool(needs), reason="; ".join(needs))]
 
 
 @pytest.fixture(scope="module")

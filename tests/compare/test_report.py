@@ -5,6 +5,8 @@ import pytest
 from powderbench.comparisons import collect, report
 from powderbench.comparisons.orchestrate import Job, run_jobs
 
+pytestmark = [pytest.mark.solver]
+
 
 @pytest.fixture(scope="module")
 def written(tmp_path_factory, smoke_results):

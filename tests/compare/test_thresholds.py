@@ -42,6 +42,7 @@ def test_thresholds_cover_every_scene_with_its_key_metrics(committed):
         assert metrics & {"drained_fraction", "bed_mean_m"}, (scene, metrics)
 
 
+@pytest.mark.solver
 def test_smoke_results_are_within_their_thresholds(smoke_results, committed):
     checks = th.check(committed)
     bad = [c for c in checks if not c.ok]
@@ -70,6 +71,7 @@ def _pick(committed, metric):
     pytest.fail(f"no continuum threshold on {metric} in {th.THRESHOLDS}")
 
 
+@pytest.mark.solver
 def test_a_discharge_10_percent_faster_is_caught(smoke_results, committed, tmp_path):
     target = _pick(committed, "rate_kg_s")
     mine = [t for t in committed if (t.scene, t.engine) == (target.scene, target.engine)]
@@ -87,6 +89,7 @@ def test_a_discharge_10_percent_faster_is_caught(smoke_results, committed, tmp_p
     assert "rate_kg_s" in table and "+10.00%" in table
 
 
+@pytest.mark.solver
 def test_a_bed_10_percent_higher_is_caught(smoke_results, committed, tmp_path):
     target = _pick(committed, "bed_mean_m")
     mine = [t for t in committed if (t.scene, t.engine, t.variant) == (target.scene, target.engine, target.variant)]

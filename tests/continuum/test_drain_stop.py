@@ -16,6 +16,8 @@ from powderbench.runs.record import results_under
 from powderbench.scenes import load_scene
 from powderbench.scenes.overrides import apply_overrides
 
+pytestmark = [pytest.mark.solver]
+
 FRACTION = 0.9
 
 

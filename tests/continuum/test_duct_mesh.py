@@ -171,6 +171,7 @@ def _mesh(tmp_path: Path, plan) -> tuple[Path, str]:
     return case, _foam(["checkMesh"], case)
 
 
+@pytest.mark.solver
 @pytest.mark.parametrize("half", [False, True], ids=["full", "half"])
 def test_blockmesh_and_checkmesh_at_smoke(scene, g, tmp_path, half):
     plan = _plan(scene, "smoke", half)

@@ -19,6 +19,8 @@ from powderbench.paths import REPO
 from powderbench.runs import TIMESERIES_COLUMNS, run_dir
 from powderbench.scenes import load_scene
 
+pytestmark = [pytest.mark.solver]
+
 PB = [sys.executable, "-m", "powderbench.cli"]
 SCENES = ["hall_in625", "hall_alsi10mg", "conical_hopper", "slot_hopper", "vibrated_bed", "wavy_duct"]
 

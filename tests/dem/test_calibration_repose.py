@@ -11,10 +11,14 @@ of 3 mm beads, 2.5 s after the side opens (about 1.5 CPU minutes each).
   creeping at 2.5 s), so the friction, not the box, holds the heap. A 3 d wide box does
   not show it: its monodisperse packing locked and stood at 24 deg frictionless.
 """
+import pytest
+
 from powderbench.calibration import repose_run
 from powderbench.calibration.powder import ReposeTest
 
 from calibration_beads import SMALL
+
+pytestmark = [pytest.mark.solver]
 
 BEADS = SMALL
 BOX = ReposeTest(length_diameters=20.0, width_diameters=6.0, height_diameters=12.0, simulated_time_s=2.5)

@@ -20,6 +20,8 @@ from powderbench.runs import RunRecord, read_timeseries
 
 from calibration_beads import SMALL
 
+pytestmark = [pytest.mark.solver]
+
 
 def _speeds(rec):
     ts = read_timeseries(run.test_dir(SMALL, deck.Test(rec.extra["test"]["base"],

@@ -12,6 +12,8 @@ from powderbench.part.dem import run_part_dem
 from powderbench.part.program import parse_program
 from powderbench.paths import REPO
 
+pytestmark = [pytest.mark.solver]
+
 UBEND = REPO / "parts" / "u_bend.stl"
 #: IN625's solid density (scenes/hall_in625.toml), the map's mass per solid volume
 RHO_IN625 = 8501.2

@@ -27,6 +27,8 @@ from powderbench.geometry.outline import wavy_duct_heights_m
 from powderbench.runs import TIMESERIES_COLUMNS, RunRecord, read_timeseries, run_dir
 from powderbench.scenes import load_scene, shipped_scenes
 
+pytestmark = [pytest.mark.solver]
+
 SCENES = [p.stem for p in shipped_scenes()]
 CPU_LIMIT_S = 60.0
 

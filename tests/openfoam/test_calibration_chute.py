@@ -21,6 +21,8 @@ from powderbench.calibration import continuum_chute as cc
 from powderbench.calibration.powder import load_powder
 from powderbench.runs import read_timeseries
 
+pytestmark = [pytest.mark.solver]
+
 JOP = {"mu_s": 0.382, "mu_2": 0.643, "I0": 0.279, "source": "Jop et al. 2006"}
 TIME_S = 0.3
 

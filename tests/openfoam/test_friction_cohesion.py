@@ -26,6 +26,8 @@ import foamutil as fu
 import friction_cases as fc
 import reference_friction_cohesion as ref
 
+pytestmark = [pytest.mark.solver]
+
 D_P = 4e-5            # particle diameter [m]: AM powder size (paper: 34-42 um)
 RHO_S = 2700.0        # AlSi10Mg [kg/m3] (paper section 3.1)
 RTOL = 1e-6           # field versus Python reference (issue: 1e-6 relative)

@@ -12,6 +12,8 @@ import pytest
 import foamutil
 import gravity_cases as gc
 
+pytestmark = [pytest.mark.solver]
+
 G = 9.81
 
 

@@ -10,6 +10,8 @@ from powderbench.part.levels import PART_LEVELS_M
 from powderbench.part.mesh import mesh_part
 from powderbench.part.surface import load_part
 
+pytestmark = [pytest.mark.solver]
+
 
 @pytest.mark.parametrize("name,level,outlet_faces", [("u_bend", "smoke", 9), ("lattice", "standard", 16)])
 def test_the_example_cavities_mesh_exactly(tmp_path, name, level, outlet_faces):

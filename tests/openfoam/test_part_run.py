@@ -13,6 +13,8 @@ from powderbench.part import report, run as part_run
 from powderbench.part.program import parse_program
 from powderbench.paths import REPO
 
+pytestmark = [pytest.mark.solver]
+
 G = 9.81
 PROGRAM = parse_program({"name": "upright, then over and shaken", "step": [
     {"duration_s": 0.02, "gravity_direction": [0, -1, 0]},

@@ -10,6 +10,8 @@ import pytest
 
 import foamutil as fu
 
+pytestmark = [pytest.mark.solver]
+
 TOL = 1e-12
 U0 = "(1 2 0)"
 TRAPEZOID = (0.3, 0.7)  # top edge of a unit square shrunk: side walls slanted ~16.7 deg

@@ -20,6 +20,8 @@ import pytest
 import foamutil as fu
 import wall_cases as wc
 
+pytestmark = [pytest.mark.solver]
+
 N_STEPS = 150
 FREQ, AMPLITUDE = 37.1, 1.25e-3   # Hz, m: vibrated bed (paper 3.2.1)
 VIB_FLOOR = {"type": "pbVibratingWallParticleTheta", "restitutionCoefficient": 0.8,

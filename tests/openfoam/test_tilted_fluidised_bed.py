@@ -12,6 +12,8 @@ import pytest
 
 import foamutil as fu
 
+pytestmark = [pytest.mark.solver]
+
 TUTORIAL = "multiphase/twoPhaseEulerFoam/RAS/fluidisedBed"
 TILT_DEG = 6.0
 N_STEPS = 200

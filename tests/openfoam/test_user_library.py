@@ -1,7 +1,11 @@
 """libpowderbenchGranular.so loads through `libs (...)` in controlDict (the solver only
 warns when it cannot, notes/openfoam.md "Running")."""
 
+import pytest
+
 import foamutil as fu
+
+pytestmark = [pytest.mark.solver]
 
 
 def test_library_loads(tmp_path):

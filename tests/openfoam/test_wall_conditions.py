@@ -26,6 +26,8 @@ import pytest
 import foamutil as fu
 import wall_cases as wc
 
+pytestmark = [pytest.mark.solver]
+
 N_STEPS_SLIP = 300          # "a few hundred steps" (brief); 0.06 s simulated
 MASS_TOL = 1e-6             # relative, brief
 N_STARTUP = 5               # steps of pressure start-up excluded from the drift check

@@ -12,6 +12,8 @@ must hold: complete within bounds, or be refused before compute.
 """
 import math
 
+import pytest
+
 from powderbench.scenes import load_scene
 from powderbench.scenes.checks import GAMMA_MAX, MAX_WALL_SPEED_M_S
 from powderbench.stress import edges, runner
@@ -33,6 +35,7 @@ def test_the_search_finds_the_stated_bounds():
     assert math.isclose(low, a / edges.REACH) and "accepted down" in how
 
 
+@pytest.mark.solver
 def test_an_edge_runs_and_holds(tmp_path):
     case = next(c for c in edges.edge_cases(["slot_hopper"])
                 if c.id == "edge_slot_hopper_slot_width_m_down_dem")

@@ -134,7 +134,14 @@ def test_a_case_that_misses_is_reported_as_missed(tmp_path):
 
 
 # ------------------------------------------------------------------ the fast part
-@pytest.mark.parametrize("case", matrix.select(fast=True), ids=lambda c: c.id)
+def _fast_case(case):
+    """A fast case as a parameter: marked `solver` unless it is refused (or not
+    applicable) before any compute."""
+    before_compute = case.expect.outcome in ("refused", engines.NOT_APPLICABLE)
+    return pytest.param(case, id=case.id, marks=[] if before_compute else [pytest.mark.solver])
+
+
+@pytest.mark.parametrize("case", [_fast_case(c) for c in matrix.select(fast=True)])
 def test_fast_case_meets_its_expectation(case):
     obs = runner.run_case(case)
     assert obs.met, f"{case.id}: {obs.why}; message: {obs.message[:800]}; warnings: {obs.warnings}"
