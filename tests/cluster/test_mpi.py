@@ -26,7 +26,7 @@ from powderbench.comparisons import collect, verify
 from powderbench.paths import REPO, RESULTS
 from powderbench.runs import RunRecord
 
-pytestmark = [pytest.mark.solver]
+pytestmark = [pytest.mark.solver, pytest.mark.slow]
 
 RANKS = 3
 SCENE = "slot_hopper"
@@ -39,18 +39,33 @@ def _cli(*args, env):
                           capture_output=True, text=True, timeout=900)
 
 
+def _at_once(commands):
+    """`powderbench` commands (argument lists) two at a time, each asserted to succeed:
+    the serial runs are one core each, and 3 ranks alone already fill both cores."""
+    todo = list(commands)
+    while todo:
+        batch, todo = todo[:2], todo[2:]
+        procs = [subprocess.Popen([sys.executable, "-m", "powderbench.cli", *args], cwd=REPO,
+                                  env=e, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                 for args, e in batch]
+        for p in procs:
+            out = p.communicate(timeout=900)[0]
+            assert p.returncode == 0, out
+
+
 @pytest.fixture(scope="module")
 def parallel_root(tmp_path_factory):
     root = tmp_path_factory.mktemp("mpi")
     env = dict(os.environ, POWDERBENCH_NO_ARCHIVE="1", POWDERBENCH_RESULTS=str(root))
+    smoke = (SCENE, "--level", "smoke")
+    # the serial runs (the suite's own, reused when made already) and the serial seed
+    # members, two at a time; then each engine at 3 ranks alone
+    _at_once([(("run", *smoke, "--engine", "continuum"), os.environ),
+              (("run", *smoke, "--engine", "dem"), os.environ)]
+             + [(("run", *smoke, "--engine", "dem", "--seed", str(seed)), env) for seed in SEEDS])
     for engine in ("continuum", "dem"):
-        serial = _cli("run", SCENE, "--engine", engine, "--level", "smoke", env=os.environ)
-        assert serial.returncode == 0, serial.stdout + serial.stderr
-        par = _cli("run", SCENE, "--engine", engine, "--level", "smoke", "--np", str(RANKS), env=env)
+        par = _cli("run", *smoke, "--engine", engine, "--np", str(RANKS), env=env)
         assert par.returncode == 0, par.stdout + par.stderr
-    for seed in SEEDS:
-        member = _cli("run", SCENE, "--engine", "dem", "--level", "smoke", "--seed", str(seed), env=env)
-        assert member.returncode == 0, member.stdout + member.stderr
     return root
 
 

@@ -25,7 +25,7 @@ if os.geteuid() != 0:
 if not all(shutil.which(c) for c in ("slurmctld", "slurmd", "sbatch", "munged")):
     needs.append("Slurm is not installed (make setup installs slurmctld slurmd slurm-client munge)")
 # Slurm, and the continuum runs its tasks make
-pytestmark = [pytest.mark.cluster, pytest.mark.solver,
+pytestmark = [pytest.mark.cluster, pytest.mark.solver, pytest.mark.slow,
               pytest.mark.skipif(bool(needs), reason="; ".join(needs))]
 
 

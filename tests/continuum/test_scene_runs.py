@@ -19,7 +19,7 @@ from powderbench.paths import REPO
 from powderbench.runs import TIMESERIES_COLUMNS, run_dir
 from powderbench.scenes import load_scene
 
-pytestmark = [pytest.mark.solver]
+pytestmark = [pytest.mark.solver, pytest.mark.slow]
 
 PB = [sys.executable, "-m", "powderbench.cli"]
 SCENES = ["hall_in625", "hall_alsi10mg", "conical_hopper", "slot_hopper", "vibrated_bed", "wavy_duct"]
@@ -29,12 +29,23 @@ def run_cli(*args, timeout=900):
     return subprocess.run([*PB, *args], cwd=REPO, capture_output=True, text=True, timeout=timeout)
 
 
+#: the scenes in two shares of about equal CPU (smoke, one core: the vibrated bed's 8
+#: variants about 65 s, the wavy duct 21 s, the conical hopper 17 s, the others 7-12 s)
+SHARES = (["vibrated_bed"], ["wavy_duct", "conical_hopper", "slot_hopper", "hall_in625", "hall_alsi10mg"])
+
+
 @pytest.fixture(scope="module")
 def smoke_runs():
-    """All scenes at smoke, once for the module (results are reused when unchanged)."""
-    proc = run_cli("run", *SCENES, "--engine", "continuum", "--level", "smoke")
-    assert proc.returncode == 0, proc.stdout + proc.stderr[-3000:]
-    return proc.stdout
+    """All scenes at smoke, once for the module (results are reused when unchanged): two
+    `powderbench run` commands at once, one per share, on the suite's two cores."""
+    assert sorted(s for share in SHARES for s in share) == sorted(SCENES)
+    procs = [subprocess.Popen([*PB, "run", *share, "--engine", "continuum", "--level", "smoke"],
+                              cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for share in SHARES]
+    outs = [p.communicate(timeout=900) for p in procs]
+    for p, (out, err) in zip(procs, outs):
+        assert p.returncode == 0, out + err[-3000:]
+    return "".join(out for out, _ in outs)
 
 
 def records(scene):
@@ -130,8 +141,10 @@ def test_interrupted_run_is_recorded_and_resumes(tmp_path, interrupt_at):
     scene = "slot_hopper"
     # 4 times the smoke time (a --set variant, its own directory): after the first write
     # the solver still has ~2000 steps to go, so the interrupt cannot lose a race against
-    # the end of the run on a loaded machine (it did once at the smoke time itself)
-    end_time = 4 * load_scene(scene).levels["smoke"].simulated_time_s
+    # the end of the run on a loaded machine (it did once at the smoke time itself). An
+    # interrupt before the first write (at 0.3 of it) leaves 0.93 of the run to go, so
+    # twice the smoke time leaves it more than the smoke time's whole run, in half the CPU
+    end_time = (4 if interrupt_at > 1 else 2) * load_scene(scene).levels["smoke"].simulated_time_s
     longer = ["--set", f"levels.smoke.simulated_time_s={end_time:g}"]
     out = run_dir(scene, "continuum", "smoke", f"simulated_time_s_{end_time:g}")
     shutil.rmtree(out, ignore_errors=True)  # so the old log cannot be mistaken for progress

@@ -16,24 +16,26 @@ import pytest
 from powderbench.calibration import repose_run
 from powderbench.calibration.powder import ReposeTest
 
+from at_once import at_once
 from calibration_beads import SMALL
 
-pytestmark = [pytest.mark.solver]
+pytestmark = [pytest.mark.solver, pytest.mark.slow]
 
 BEADS = SMALL
 BOX = ReposeTest(length_diameters=20.0, width_diameters=6.0, height_diameters=12.0, simulated_time_s=2.5)
 
 
 def test_frictional_beads_rest_at_their_angle_of_repose_and_slippery_ones_drain_flatter():
-    rec = repose_run.run_repose(BEADS, BOX, force=True, show=False)
+    slippery = BEADS.model_copy(update={"name": "test_slippery", "dem": BEADS.dem.model_copy(update={
+        "sliding_friction": 0.05, "wall_sliding_friction": 0.05, "rolling_friction": 0.0})})
+    # the two boxes at once, each in a process of its own (tests/at_once.py)
+    rec, flat = at_once([(repose_run.run_repose, (beads, BOX), {"force": True, "show": False})
+                         for beads in (BEADS, slippery)])
     assert rec.complete, rec.message
     m = rec.extra["measures"]
     assert m["at_rest"]
     assert 20.0 < m["angle_deg"] < 32.0, m
     assert m["angle_se_deg"] < 2.0
-    slippery = BEADS.model_copy(update={"name": "test_slippery", "dem": BEADS.dem.model_copy(update={
-        "sliding_friction": 0.05, "wall_sliding_friction": 0.05, "rolling_friction": 0.0})})
-    flat = repose_run.run_repose(slippery, BOX, force=True, show=False)
     assert flat.complete, flat.message
     a = flat.extra["measures"]["angle_deg"]
     assert a < 18.0 and a < m["angle_deg"] - 10.0, (a, m["angle_deg"])

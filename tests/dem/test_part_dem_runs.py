@@ -12,7 +12,9 @@ from powderbench.part.dem import run_part_dem
 from powderbench.part.program import parse_program
 from powderbench.paths import REPO
 
-pytestmark = [pytest.mark.solver]
+from at_once import at_once
+
+pytestmark = [pytest.mark.solver, pytest.mark.slow]
 
 UBEND = REPO / "parts" / "u_bend.stl"
 #: IN625's solid density (scenes/hall_in625.toml), the map's mass per solid volume
@@ -27,8 +29,11 @@ def _program(name, gravity_y):
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     root = tmp_path_factory.mktemp("part-dem")
-    return {name: run_part_dem(UBEND, "mm", "outlet", "in625", _program(name, g), "smoke", root)
-            for name, g in (("upright", -1), ("outlet down", 1))}
+    programs = {name: _program(name, g) for name, g in (("upright", -1), ("outlet down", 1))}
+    # the two programs at once, each in a process of its own (tests/at_once.py)
+    done = at_once([(run_part_dem, (UBEND, "mm", "outlet", "in625", p, "smoke", root), {})
+                    for p in programs.values()])
+    return dict(zip(programs, done))
 
 
 def test_both_runs_complete_with_their_reductions_recorded(runs):

@@ -27,7 +27,9 @@ from powderbench.geometry.outline import wavy_duct_heights_m
 from powderbench.runs import TIMESERIES_COLUMNS, RunRecord, read_timeseries, run_dir
 from powderbench.scenes import load_scene, shipped_scenes
 
-pytestmark = [pytest.mark.solver]
+from at_once import at_once, dem_scene
+
+pytestmark = [pytest.mark.solver, pytest.mark.slow]
 
 SCENES = [p.stem for p in shipped_scenes()]
 CPU_LIMIT_S = 60.0
@@ -35,10 +37,11 @@ CPU_LIMIT_S = 60.0
 
 @pytest.fixture(scope="module")
 def smoke():
-    out = {}
-    for name in SCENES:
-        out[name] = run_scene(load_scene(name), "smoke", 1, force=True, progress=False)
-    return out
+    """Every scene's smoke runs, two scenes at a time, each in a process of its own; a
+    complete, current result is reused (tests/cluster has made the slot hopper's, and a
+    second `make test` makes none), as `powderbench run` and tests/compare reuse it."""
+    records = at_once([(dem_scene, (name, "smoke"), {"progress": False}) for name in SCENES])
+    return dict(zip(SCENES, records))
 
 
 def _runs(smoke, name):

@@ -21,7 +21,9 @@ from powderbench.calibration import continuum_chute as cc
 from powderbench.calibration.powder import load_powder
 from powderbench.runs import read_timeseries
 
-pytestmark = [pytest.mark.solver]
+from at_once import at_once
+
+pytestmark = [pytest.mark.solver, pytest.mark.slow]
 
 JOP = {"mu_s": 0.382, "mu_2": 0.643, "I0": 0.279, "source": "Jop et al. 2006"}
 TIME_S = 0.3
@@ -32,13 +34,28 @@ def beads():
     return load_powder("glass_beads_3mm")
 
 
-def _run(beads, angle, closure="muI", time_s=TIME_S):
-    return cc.run_chute(beads, JOP, angle, holdup_kg_m2=40.0, packing=0.58,
-                        simulated_time_s=time_s, window_s=0.05, force=True, closure=closure)
+#: every chute run of the module, (angle deg, closure, simulated time s), longest first
+RUNS = [(26.0, "muITotalPressure", 1.0), (26.0, "muITotalPressureCappedG0", 1.0),
+        (15.0, "muI", TIME_S), (15.0, "muITotalPressure", TIME_S), (40.0, "muI", TIME_S)]
 
 
-def test_below_mu_s_the_layer_is_stopped(beads):
-    rec = _run(beads, 15.0)
+@pytest.fixture(scope="module")
+def chutes(beads):
+    """Each run made fresh once for the module (the 15 deg mu(I) run serves three tests),
+    two at a time, each in a process of its own (tests/at_once.py)."""
+    cc.library_ready()      # built once here, not by two runs at once
+    done = at_once([(cc.run_chute, (beads, JOP, angle),
+                     dict(holdup_kg_m2=40.0, packing=0.58, simulated_time_s=time_s, window_s=0.05,
+                          force=True, closure=closure)) for angle, closure, time_s in RUNS])
+    return dict(zip(RUNS, done))
+
+
+def _run(chutes, angle, closure="muI", time_s=TIME_S):
+    return chutes[(angle, closure, time_s)]
+
+
+def test_below_mu_s_the_layer_is_stopped(beads, chutes):
+    rec = _run(chutes, 15.0)
     assert rec.complete, rec.message
     ts = read_timeseries(cc.run_dir(f"calibration/{beads.name}", "continuum", "chute_15deg"))
     u = ts.mean_velocity_m_s
@@ -48,8 +65,8 @@ def test_below_mu_s_the_layer_is_stopped(beads):
     assert rec.extra["mass_balance_error"] < 1e-3
 
 
-def test_above_mu_2_the_layer_accelerates_and_keeps_its_mass(beads):
-    rec = _run(beads, 40.0)
+def test_above_mu_2_the_layer_accelerates_and_keeps_its_mass(beads, chutes):
+    rec = _run(chutes, 40.0)
     assert rec.complete, rec.message
     ts = read_timeseries(cc.run_dir(f"calibration/{beads.name}", "continuum", "chute_40deg"))
     th = math.radians(40.0)
@@ -61,7 +78,7 @@ def test_above_mu_2_the_layer_accelerates_and_keeps_its_mass(beads):
     assert rec.extra["mass_balance_error"] < 1e-3
 
 
-def test_the_profile_script_carries_the_layers_weight(beads):
+def test_the_profile_script_carries_the_layers_weight(beads, chutes):
     # scripts/chute-profile.py (the README's profile): the weight above the first row's
     # centre plus that half row is the layer's filled hold-up (its initial mass over the
     # base area: the fill is whole cells), rho_s g cos(theta) int alpha dz = m_A g
@@ -69,7 +86,7 @@ def test_the_profile_script_carries_the_layers_weight(beads):
     import subprocess
     import sys
     from powderbench.paths import REPO
-    rec = _run(beads, 15.0)
+    rec = _run(chutes, 15.0)
     assert rec.complete, rec.message
     out = subprocess.run([sys.executable, str(REPO / "scripts/chute-profile.py"),
                           str(cc.run_dir(f"calibration/{beads.name}", "continuum", "chute_15deg"))],
@@ -83,12 +100,12 @@ def test_the_profile_script_carries_the_layers_weight(beads):
     assert abs(total / (holdup * 9.81 * math.cos(math.radians(15.0))) - 1) < 0.01, (out[:4], holdup)
 
 
-def test_mu_i_on_the_whole_pressure_stops_the_layer_below_mu_s(beads):
+def test_mu_i_on_the_whole_pressure_stops_the_layer_below_mu_s(beads, chutes):
     """calibration/openfoam/pbMuITotalPressure: the solver selects it (its log says so) and
     at 15 deg it stops the layer as mu(I) does; since its yield stress is mu(I) times the
     frictional plus the kinetic pressure, the layer ends slower than with the engine's
     mu(I) on the frictional pressure alone (measured: 0.012 against 0.021 m/s after 0.3 s)."""
-    rec = _run(beads, 15.0, "muITotalPressure")
+    rec = _run(chutes, 15.0, "muITotalPressure")
     assert rec.complete, rec.message
     assert rec.extra["closure"] == "muITotalPressure" and not cc.stale(rec)
     out = cc.run_dir(f"calibration/{beads.name}", "continuum", cc.level_name(15.0, "dem", "muITotalPressure"))
@@ -97,7 +114,7 @@ def test_mu_i_on_the_whole_pressure_stops_the_layer_below_mu_s(beads):
     u = read_timeseries(out).mean_velocity_m_s
     assert u.iloc[-1] < 0.5 * u.max()
     assert rec.extra["mass_balance_error"] < 1e-3
-    base = _run(beads, 15.0)
+    base = _run(chutes, 15.0)
     u_base = read_timeseries(cc.run_dir(f"calibration/{beads.name}", "continuum", "chute_15deg")).mean_velocity_m_s
     assert base.complete and u.iloc[-1] < u_base.iloc[-1]
 
@@ -114,7 +131,7 @@ def _base_row(beads, angle, closure):
     return {"alpha": float(f[1]), "theta": float(f[2]), "reported": float(f[8]), "solver": float(f[9])}
 
 
-def test_the_consistent_g0prime_lets_the_reported_pressure_carry_the_layer(beads):
+def test_the_consistent_g0prime_lets_the_reported_pressure_carry_the_layer(beads, chutes):
     """calibration/openfoam/pbCappedRadial: above alphaMinFriction v1912's SinclairJackson
     g0prime is not the derivative of its capped g0, so the solver's particle-pressure
     force holds the sheared layer while the kinetic plus frictional pressure that the
@@ -127,7 +144,7 @@ def test_the_consistent_g0prime_lets_the_reported_pressure_carry_the_layer(beads
     solver's integrated force is the weight in both."""
     rows = {}
     for closure in ("muITotalPressure", "muITotalPressureCappedG0"):
-        rec = _run(beads, 26.0, closure, time_s=1.0)
+        rec = _run(chutes, 26.0, closure, time_s=1.0)
         assert rec.complete, rec.message
         rows[closure] = _base_row(beads, 26.0, closure)
     out = cc.run_dir(f"calibration/{beads.name}", "continuum", cc.level_name(26.0, "dem", "muITotalPressureCappedG0"))

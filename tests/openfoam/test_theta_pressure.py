@@ -19,6 +19,7 @@ import pytest
 
 import foamutil as fu
 import wall_cases as wc
+from at_once import in_threads
 
 pytestmark = [pytest.mark.solver]
 
@@ -52,8 +53,9 @@ def centre_of_mass_height(case_time, p) -> float:
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     root = tmp_path_factory.mktemp("thetaP")
-    return {name: run_box(root, name, flag) for name, flag in
-            (("on", "on"), ("off", "off"), ("absent", None))}
+    flags = (("on", "on"), ("off", "off"), ("absent", None))
+    done = in_threads([(run_box, (root, name, flag), {}) for name, flag in flags])
+    return {name: run for (name, _), run in zip(flags, done)}
 
 
 def test_heated_floor_lifts_the_bed_only_with_the_theta_term(runs):

@@ -25,6 +25,7 @@ import pytest
 
 import foamutil as fu
 import wall_cases as wc
+from at_once import in_threads
 
 pytestmark = [pytest.mark.solver]
 
@@ -104,11 +105,12 @@ def rel_diff(a, b):
 @pytest.fixture(scope="module")
 def slip_runs(tmp_path_factory):
     root = tmp_path_factory.mktemp("slip")
-    return {name: run_case(root, name, slip_type=st, n_steps=N_STEPS_SLIP,
-                           write_interval=N_STEPS_SLIP // 3)
-            for name, st in (("pb", "pbJohnsonJacksonParticleSlip"),
-                             ("noSlip", "noSlip"),
-                             ("stock", "JohnsonJacksonParticleSlip"))}
+    names = (("pb", "pbJohnsonJacksonParticleSlip"), ("noSlip", "noSlip"),
+             ("stock", "JohnsonJacksonParticleSlip"))
+    done = in_threads([(run_case, (root, name), dict(slip_type=st, n_steps=N_STEPS_SLIP,
+                                                     write_interval=N_STEPS_SLIP // 3))
+                       for name, st in names])
+    return {name: run for (name, _), run in zip(names, done)}
 
 
 def mass_history(case, p):
@@ -282,19 +284,18 @@ def vibration_runs(tmp_path_factory):
     root = tmp_path_factory.mktemp("vib")
     common = dict(n_steps=100, write_interval=50, write_precision=17)
     walls_pb = theta_bc("pb", E_WALLS, FREQ, 0.0)   # walls never vibrate here
-    runs = {}
-    for a in AMPLITUDES:
-        runs[a] = run_case(root, f"a{a:g}", theta_floor=theta_bc("pb", E_FLOOR, FREQ, a),
-                           theta_walls=walls_pb, **common)
+    cases = {a: (f"a{a:g}", dict(theta_floor=theta_bc("pb", E_FLOOR, FREQ, a), theta_walls=walls_pb))
+             for a in AMPLITUDES}
     # zero vibration against stock: with v1912's form of the Johnson-Jackson terms
     stock_form = lambda e_w, f, a: theta_bc("pb", e_w, f, a, "stock")  # noqa: E731
-    runs["a0_stock"] = run_case(root, "a0_stock", theta_floor=stock_form(E_FLOOR, FREQ, 0.0),
-                                theta_walls=stock_form(E_WALLS, FREQ, 0.0), **common)
-    runs["f0"] = run_case(root, "f0", theta_floor=stock_form(E_FLOOR, 0.0, 1.25e-3),
-                          theta_walls=stock_form(E_WALLS, 0.0, 1.25e-3), **common)
-    runs["stock"] = run_case(root, "stock", theta_floor=theta_bc("stock", E_FLOOR),
-                             theta_walls=theta_bc("stock", E_WALLS), **common)
-    return runs
+    cases["a0_stock"] = ("a0_stock", dict(theta_floor=stock_form(E_FLOOR, FREQ, 0.0),
+                                          theta_walls=stock_form(E_WALLS, FREQ, 0.0)))
+    cases["f0"] = ("f0", dict(theta_floor=stock_form(E_FLOOR, 0.0, 1.25e-3),
+                              theta_walls=stock_form(E_WALLS, 0.0, 1.25e-3)))
+    cases["stock"] = ("stock", dict(theta_floor=theta_bc("stock", E_FLOOR),
+                                    theta_walls=theta_bc("stock", E_WALLS)))
+    done = in_threads([(run_case, (root, name), {**kw, **common}) for name, kw in cases.values()])
+    return dict(zip(cases, done))
 
 
 def near_floor_theta(case, p):
@@ -413,10 +414,12 @@ def friction_runs(tmp_path_factory):
     slip wall with wall friction angles 0, 2 and 30 degrees."""
     root = tmp_path_factory.mktemp("wallfriction")
     g = (G_TILT * math.sin(math.radians(TILT_DEG)), -G_TILT * math.cos(math.radians(TILT_DEG)), 0.0)
-    return {delta: run_case(root, f"delta{delta:g}", n_steps=N_STEPS_FRICTION,
-                            write_interval=N_STEPS_FRICTION, write_precision=17,
-                            write_kinetic_fields=True, gravity=g, wall_friction_angle=delta)
-            for delta in (0.0, 2.0, 30.0)}
+    deltas = (0.0, 2.0, 30.0)
+    done = in_threads([(run_case, (root, f"delta{delta:g}"),
+                        dict(n_steps=N_STEPS_FRICTION, write_interval=N_STEPS_FRICTION,
+                             write_precision=17, write_kinetic_fields=True, gravity=g,
+                             wall_friction_angle=delta)) for delta in deltas])
+    return dict(zip(deltas, done))
 
 
 def floor_state(case, p):
