@@ -31,6 +31,7 @@ def test_archived_smoke_run_is_current(engine):
                      + REARCHIVE.replace(ENGINE, engine))
 
 
+@pytest.mark.solver
 @pytest.mark.parametrize("engine", ENGINES)
 def test_verify_reruns_the_archived_smoke_run_within_tolerance(engine):
     here = RESULTS / SCENE / engine / LEVEL

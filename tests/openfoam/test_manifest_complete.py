@@ -21,7 +21,8 @@ import pytest
 from powderbench.paths import REPO
 
 STRACE = shutil.which("strace")
-pytestmark = pytest.mark.skipif(STRACE is None, reason="strace is installed by make setup")
+pytestmark = [pytest.mark.solver, pytest.mark.slow,
+              pytest.mark.skipif(STRACE is None, reason="strace is installed by make setup")]
 
 _LINE = re.compile(r'^(\d+)\s+openat\((?:AT_FDCWD|\d+<[^>]*>|\d+), "([^"]+)", ([A-Z_|]+)[^)]*\)\s+=\s+(-?\d+)')
 _WRITES = ("O_WRONLY", "O_RDWR", "O_CREAT", "O_TRUNC")

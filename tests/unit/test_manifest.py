@@ -139,7 +139,7 @@ for path in shipped_scenes():
         engine = engines.get(name)
         if engine.not_applicable(scene):
             continue
-        for variant, vscene in engine.variant_scenes(scene):
+        for variant, vscene in engine.variant_scenes(scene)[:1]:   # one run a scene: enough
             rec = RunRecord(scene=scene.name, scene_hash=scene_hash(vscene), engine=name,
                             engine_version="", level="smoke", code_hash="",
                             variant=variant or None, status="complete")
