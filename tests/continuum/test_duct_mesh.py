@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from powderbench.continuum import mesh3d
-from powderbench.continuum.case import _side_patches, _write
+from powderbench.continuum.case import _side_patches, write_dictionary
 from powderbench.continuum.mesh import block_mesh_dict, mesh_plan
 from powderbench.continuum.runner import fill_floor_m
 from powderbench.geometry import wavy_duct_heights_m, wavy_duct_wall_x
@@ -159,14 +159,14 @@ def _foam_list(path: Path) -> list[str]:
 
 def _mesh(tmp_path: Path, plan) -> tuple[Path, str]:
     case = tmp_path / "case"
-    _write(case / "system/controlDict", {
+    write_dictionary(case / "system/controlDict", {
         "application": "blockMesh", "startFrom": "startTime", "startTime": 0, "stopAt": "endTime",
         "endTime": 1, "deltaT": 1, "writeControl": "timeStep", "writeInterval": 1,
         "writeFormat": "ascii", "writePrecision": 16, "writeCompression": False})
-    _write(case / "system/fvSchemes", {"ddtSchemes": {}, "gradSchemes": {}, "divSchemes": {},
+    write_dictionary(case / "system/fvSchemes", {"ddtSchemes": {}, "gradSchemes": {}, "divSchemes": {},
                                        "laplacianSchemes": {}})
-    _write(case / "system/fvSolution", {"solvers": {}})
-    _write(case / "system/blockMeshDict", plan.block_mesh_dict())
+    write_dictionary(case / "system/fvSolution", {"solvers": {}})
+    write_dictionary(case / "system/blockMeshDict", plan.block_mesh_dict())
     _foam(["blockMesh"], case)
     return case, _foam(["checkMesh"], case)
 
