@@ -111,8 +111,8 @@ def _manifest_currency(rec: RunRecord, expected) -> str:
         return why
     try:
         now = _manifest_now(rec, scene)
-    except (engines.NotApplicable, NotImplementedError, ValueError) as err:
-        return f"the inputs cannot be written again: {err}"
+    except (engines.NotApplicable, NotImplementedError, ValueError, KeyError) as err:
+        return f"the inputs cannot be written again: {type(err).__name__}: {err}"
     diff = manifest.difference(rec.inputs, now)
     return f"{diff} since the run (commit {rec.commit or 'unknown'})" if diff else ""
 
@@ -137,8 +137,9 @@ def _scene_to_write(rec: RunRecord, expected):
     now = provenance.scene_file_hash(rec.scene)
     if not rec.scene.startswith(PART_PREFIX) and rec.scene_file_hash != now:
         return None, (f"scenes/{rec.scene}.toml changed since the run (scene hash "
-                      f"{rec.scene_file_hash}; now {now}) and variant {rec.variant!r} is built by "
-                      "a study: the study that made it says whether it is current")
+                      f"{rec.scene_file_hash}; now {now}) and the run ({rec.level}"
+                      f"{'/' + rec.variant if rec.variant else ''}) is a study's: the study that "
+                      "made it says whether it is current")
     try:
         return Scene.model_validate(recorded), ""
     except (SceneError, ValueError) as err:
@@ -147,7 +148,8 @@ def _scene_to_write(rec: RunRecord, expected):
 
 def _shipped_variant(rec: RunRecord):
     """The run's variant as the shipped scene builds it now; None where the scene file
-    does not ask for it (a study's or a --set variant) or does not load."""
+    does not ask for it (a study's or a --set variant, a trade-off rung's level) or does not
+    load."""
     from .. import engines
     from ..scenes import SceneError, load_scene
     try:
@@ -155,7 +157,8 @@ def _shipped_variant(rec: RunRecord):
         pairs = engines.get(rec.engine).variant_scenes(scene)
     except (SceneError, ValueError, FileNotFoundError, NotImplementedError):
         return None
-    return next((s for name, s in pairs if name == (rec.variant or "")), None)
+    return next((s for name, s in pairs if name == (rec.variant or "") and rec.level in s.levels),
+                None)
 
 
 def _manifest_now(rec: RunRecord, scene) -> dict:

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from powderbench import engines
-from powderbench.runs import archive, manifest
+from powderbench.runs import archive, manifest, provenance
 from powderbench.runs.record import RunRecord
 from powderbench.scenes import load_scene, scene_hash, shipped_scenes
 
@@ -98,6 +98,7 @@ def _record(engine: str, scene_name: str, variant: str, vscene, level: str = "sm
     rec = RunRecord(scene=scene_name, scene_hash=scene_hash(vscene), engine=engine,
                     engine_version="", level=level, code_hash="", variant=variant or None,
                     status="complete")
+    rec.scene_file_hash = provenance.scene_file_hash(scene_name)   # as a run stamps it
     rec.inputs = {"derived": DERIVED[engine]}
     if engine == "continuum" and variant and variant.rsplit("_", 1)[-1] in ("gravity", "flux"):
         rec.extra["vibration_model"] = "sinusoidal_gravity" if variant.endswith("gravity") \
@@ -209,3 +210,18 @@ def test_refactors_and_a_moved_cpp_file_stale_nothing_and_a_scene_value_only_its
     assert {k.split("/")[0] for k in changed} == {"continuum", "dem", "analytic"}
     for key in changed:
         assert manifest.difference(before[key], after[key]).startswith("input file "), key
+
+
+def test_a_rung_at_a_level_the_scene_file_lacks_is_checked_against_its_recorded_scene():
+    """A trade-off rung runs at a level of its own (max_courant_0) that the shipped scene
+    does not define: read without the study, its inputs are written again from the scene its
+    run.json recorded (found by a report that lists every level's runs)."""
+    from powderbench.tradeoff.rungs import knob_rungs
+    scene = load_scene("conical_hopper")
+    rung = next(r for r in knob_rungs(scene, "continuum") if r.level_name not in scene.levels)
+    rec = _record("continuum", scene.name, "", rung.scene, level=rung.level_name)
+    from powderbench.scenes import loading
+    loading._HASHED.clear()          # a report's process: the study built no scene
+    assert archive.currency(rec) == ""
+    rec.inputs["files"]["system/controlDict"] = "0"
+    assert archive.currency(rec).startswith("input file system/controlDict")
