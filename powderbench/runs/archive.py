@@ -141,9 +141,19 @@ def _scene_to_write(rec: RunRecord, expected):
                       f"{'/' + rec.variant if rec.variant else ''}) is a study's: the study that "
                       "made it says whether it is current")
     try:
-        return Scene.model_validate(recorded), ""
+        return Scene.model_validate(_without_unset(recorded)), ""
     except (SceneError, ValueError) as err:
         return None, f"the scene the run recorded no longer validates: {err}"
+
+
+def _without_unset(data):
+    """A recorded scene without its unset (None) keys: as the scene hash leaves them out, a
+    key an older schema had and left unset does not stop the scene validating now."""
+    if isinstance(data, dict):
+        return {k: _without_unset(v) for k, v in data.items() if v is not None}
+    if isinstance(data, list):
+        return [_without_unset(v) for v in data]
+    return data
 
 
 def _shipped_variant(rec: RunRecord):

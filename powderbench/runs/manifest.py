@@ -103,7 +103,7 @@ def build(files: dict[str, str], commands: list[str], derived: dict, solver: dic
     that a study's variant can be written again without the study, and is not compared."""
     return {"files": dict(sorted(files.items())), "commands": list(commands),
             "derived": dict(derived), "solver": solver, "reader": int(reader),
-            "scene": scene.model_dump(mode="json")}
+            "scene": scene.model_dump(mode="json", exclude_none=True)}
 
 
 def difference(old: dict, new: dict) -> str:

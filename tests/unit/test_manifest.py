@@ -225,3 +225,16 @@ def test_a_rung_at_a_level_the_scene_file_lacks_is_checked_against_its_recorded_
     assert archive.currency(rec) == ""
     rec.inputs["files"]["system/controlDict"] = "0"
     assert archive.currency(rec).startswith("input file system/controlDict")
+
+
+def test_a_recorded_scene_with_a_key_an_older_schema_left_unset_still_validates():
+    """Runs migrated from older commits recorded their scene with every key, unset ones as
+    None (powder.size_distribution, gone since): they are left out as the scene hash does."""
+    from powderbench.tradeoff.rungs import knob_rungs
+    scene = load_scene("conical_hopper")
+    rung = next(r for r in knob_rungs(scene, "continuum") if r.level_name not in scene.levels)
+    rec = _record("continuum", scene.name, "", rung.scene, level=rung.level_name)
+    rec.inputs["scene"]["powder"]["size_distribution"] = None
+    from powderbench.scenes import loading
+    loading._HASHED.clear()
+    assert archive.currency(rec) == ""
