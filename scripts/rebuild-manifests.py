@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Rebuild the input manifests of archived runs made before run.json carried one, at the
-commits that made them (issue 40, migration without reruns where the evidence allows it).
+commits that made them.
 
 For each archived run without `inputs` whose tree was clean at its commit, the commit is
 checked out into build/manifest-commits/<commit>/ and, in a process that imports that

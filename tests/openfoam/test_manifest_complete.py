@@ -1,4 +1,4 @@
-"""The input manifest is complete (issue 40): on one smoke run per engine, run under
+"""The input manifest is complete: on one smoke run per engine, run under
 `strace -f -e trace=openat,stat`, every file of the run folder that the solver or a utility
 opened is in run.json's manifest or was written by a utility before (derived from it).
 

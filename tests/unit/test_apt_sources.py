@@ -1,6 +1,6 @@
 """scripts/apt-sources.sh: the host's apt mirrors and keyrings, read from its sources in
-both formats, for setup-system.sh's deb-src entry and bare-debian-check.sh's root (issue
-44, part 5). Exercised on sample sources files; the bare-Debian check itself is not run."""
+both formats, for setup-system.sh's deb-src entry and bare-debian-check.sh's root.
+Exercised on sample sources files; the bare-Debian check itself is not run."""
 import shutil
 import subprocess
 

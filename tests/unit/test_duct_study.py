@@ -460,7 +460,7 @@ def test_the_fullest_corner_share_counts_the_hopper_at_the_last_write(tmp_path, 
 def test_a_run_made_by_other_engine_code_is_stale_not_used_and_rerun(tmp_path, monkeypatch):
     """A complete 5 Hz run made under the code-hash rule by engine code that is not the
     checked-out one: stale, with the reason, not measured, counted in the report's first
-    line, and re-run by --run (issue 40: no study accepts stale runs as "the same scenes")."""
+    line, and re-run by --run."""
     plan = study.load_study()
     sweep3 = study.cases(plan, sweeps=[3], engines=["continuum"])
     case = next(c for c in sweep3 if c.name == "5 Hz")

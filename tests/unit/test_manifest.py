@@ -1,4 +1,4 @@
-"""The input manifest and the one currency rule (issue 40; runs/manifest.py, runs/archive.py).
+"""The input manifest and the one currency rule (runs/manifest.py, runs/archive.py).
 
 No solver runs here: every engine's inputs are written again into scratch folders by its
 own writers, which need neither OpenFOAM nor LIGGGHTS. The manifests' completeness against

@@ -1,4 +1,4 @@
-"""Numbers must be numbers (issue 44, part 5): for every numeric key of every shipped
+"""Numbers must be numbers: for every numeric key of every shipped
 scene, powder file and part program, a boolean, a string and an array in its place are
 each refused naming that key, with the value given, the allowed range and the unit,
 before anything is computed (pydantic's lax mode read `true` as 1 and "1" as 1: the

@@ -1,4 +1,4 @@
-"""No package of powderbench imports another package's private names (issue 40, item 4):
+"""No package of powderbench imports another package's private names:
 a side runner (part/, calibration/, a study) uses an engine's public interface, so that an
 engine's internals can change without reaching into the code that leans on them."""
 from __future__ import annotations
